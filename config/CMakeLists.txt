@@ -1,0 +1,1 @@
+# gyrod_config: (issue 7)

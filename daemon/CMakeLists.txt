@@ -1,0 +1,1 @@
+# gyrod_daemon: (issue 7)

@@ -1,0 +1,12 @@
+# gyrod_sim: the simulated gyro display, the project's own ground truth. -> core
+add_library(gyrod_sim STATIC
+  scene_params.cpp
+  gaussian_table.cpp
+  display_renderer.cpp
+  measurement_simulator.cpp
+  params_json.cpp
+)
+gyrod_target_defaults(gyrod_sim)
+target_link_libraries(gyrod_sim
+  PUBLIC gyrod_core ext::opencv_core nlohmann_json::nlohmann_json
+  PRIVATE ext::opencv_imgproc ext::opencv_imgcodecs)

@@ -1,0 +1,47 @@
+# The test suite: GoogleTest binaries registered with ctest, one folder per area.
+include(GoogleTest)
+
+# gyrod_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+# LABELS "threads" marks tests that exercise threads: scripts/run-tests also runs
+# those under ThreadSanitizer.
+function(gyrod_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  gyrod_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  if("threads" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY GYROD_THREADED_TESTS ${name})
+  endif()
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${ARG_LABELS};${name}"
+    TEST_PREFIX "${name}.")
+endfunction()
+
+# Where tests find the build's own tools and the source tree's test data.
+set(GYROD_TOOLS_DIR ${PROJECT_BINARY_DIR}/tools)
+set(GYROD_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+
+add_subdirectory(sim)
+add_subdirectory(core)
+add_subdirectory(capture)
+add_subdirectory(config)
+add_subdirectory(daemon)
+add_subdirectory(tools)
+
+# The targets scripts/run-tests builds and runs under ThreadSanitizer.
+get_property(threaded_tests GLOBAL PROPERTY GYROD_THREADED_TESTS)
+add_custom_target(threaded_tests)
+if(threaded_tests)
+  add_dependencies(threaded_tests ${threaded_tests})
+endif()
+file(WRITE ${PROJECT_BINARY_DIR}/threaded_tests.txt "${threaded_tests}")
+
+# Formatting is part of the suite: clang-format --dry-run on every C++ file.
+find_program(CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME lint.clang_format
+    COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -P ${PROJECT_SOURCE_DIR}/cmake/CheckFormat.cmake)
+  set_tests_properties(lint.clang_format PROPERTIES LABELS "lint;no_sanitizer")
+endif()

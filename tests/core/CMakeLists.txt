@@ -1,0 +1,2 @@
+# Tests of gyrod_core. Each area has its own folder and test binary.
+gyrod_add_gtest(core_model_test SOURCES oscillation_model_test.cpp LIBS gyrod_core)

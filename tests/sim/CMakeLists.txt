@@ -1,0 +1,4 @@
+gyrod_add_gtest(sim_test
+  SOURCES display_renderer_test.cpp measurement_simulator_test.cpp params_json_test.cpp
+          gaussian_table_test.cpp
+  LIBS gyrod_sim)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# gyrosim writes the image-sequence format exactly (issue 2), refuses to overwrite,
+# and names bad input.
+set -euo pipefail
+gyrosim=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$gyrosim" --out "$work/seq" --duration 2 --seed 3 -q > "$work/stdout"
+grep -q "wrote 51 frames" "$work/stdout" || fail "summary: $(cat "$work/stdout")"
+[ "$(head -n1 "$work/seq/frames.csv")" = "file,t" ] || fail "frames.csv header"
+[ "$(head -n1 "$work/seq/truth.csv")" = "file,t,u_incr,x_px" ] || fail "truth.csv header"
+[ "$(wc -l < "$work/seq/frames.csv")" = 52 ] || fail "frames.csv rows"
+[ "$(sed -n 2p "$work/seq/frames.csv")" = "000000.png,0.000000" ] || fail "first frame row"
+[ -f "$work/seq/000050.png" ] || fail "last frame file"
+python3 - "$work/seq" <<'PY'
+import csv, json, sys, os
+d = sys.argv[1]
+frames = list(csv.DictReader(open(os.path.join(d, "frames.csv"))))
+truth = list(csv.DictReader(open(os.path.join(d, "truth.csv"))))
+assert [f["file"] for f in frames] == [t["file"] for t in truth]
+assert all(abs(float(f["t"]) - float(t["t"])) < 1e-9 for f, t in zip(frames, truth))
+params = json.load(open(os.path.join(d, "sim.json")))
+assert params["seed"] == 3 and params["timing"]["duration_s"] == 2
+s = params["scene"]["scale"]
+for t in truth:
+    x = s["zero_px"] + s["sign"] * s["px_per_incr"] * float(t["u_incr"])
+    assert abs(x - float(t["x_px"])) < 1e-5, (x, t)
+PY
+
+# Same seed: byte-identical frames.
+"$gyrosim" --out "$work/again" --duration 2 --seed 3 -q > /dev/null
+cmp -s "$work/seq/000017.png" "$work/again/000017.png" || fail "same seed, different frame"
+
+# Refuses to overwrite a recording.
+if "$gyrosim" --out "$work/seq" --duration 1 -q 2> "$work/err"; then fail "overwrote"; fi
+grep -q "already exists" "$work/err" || fail "overwrite message: $(cat "$work/err")"
+
+# Bad input names the field.
+if "$gyrosim" --out "$work/bad" --set scene.pointer_sigma=2 -q 2> "$work/err"; then fail "accepted bad key"; fi
+grep -q "scene.pointer_sigma" "$work/err" || fail "bad key message: $(cat "$work/err")"
+
+# JPEG, other sizes, tape-zero preset.
+"$gyrosim" --out "$work/jpg" --duration 0.2 --format jpg --size 1280x720 --signal tape-zero -q > /dev/null
+[ "$(sed -n 2p "$work/jpg/frames.csv")" = "000000.jpg,0.000000" ] || fail "jpg names"
+python3 -c "
+import json,sys; p=json.load(open('$work/jpg/sim.json'))
+assert p['scene']['width_px']==1280 and p['signal']['mean_incr']==0.16707" || fail "jpg params"
+echo "gyrosim CLI: ok"

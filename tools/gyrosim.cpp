@@ -1,0 +1,184 @@
+// gyrosim: writes a simulated gyro measurement to disk as an image-sequence directory
+// (docs/image-sequence.md) plus its ground truth:
+//   frames.csv (file,t)  000000.png ...  truth.csv (file,t,u_incr,x_px)  sim.json
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "capture/image_sequence_writer.hpp"
+#include "core/error.hpp"
+#include "sim/measurement_simulator.hpp"
+#include "sim/params_json.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gyrod::InputError;
+namespace image_sequence = gyrod::capture::image_sequence;
+
+struct Options {
+  fs::path out;
+  std::string signal = "gyro";
+  std::string scene = "clean";
+  double duration_s = -1.0;
+  double fps = -1.0;
+  long long seed = -1;
+  std::string size;
+  std::string format = "png";
+  int jpeg_quality = 90;
+  std::vector<fs::path> params_files;
+  std::vector<std::string> overrides;
+  bool print_params = false;
+  bool quiet = false;
+};
+
+gyrod::sim::SimulationParams build_params(const Options& o) {
+  gyrod::sim::SimulationParams p;
+  gyrod::sim::apply_signal_preset(p, o.signal);
+  gyrod::sim::apply_scene_preset(p.scene, o.scene);
+  if (!o.size.empty()) {
+    int w = 0;
+    int h = 0;
+    char tail = 0;
+    if (std::sscanf(o.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2) {
+      throw InputError("--size '" + o.size + "' must look like 1280x720");
+    }
+    p.scene.width_px = w;
+    p.scene.height_px = h;
+    p.scene.scale.zero_px = w / 2.0;  // keep the scale centred
+  }
+  if (o.duration_s >= 0.0) p.timing.duration_s = o.duration_s;
+  if (o.fps > 0.0) p.timing.fps = o.fps;
+  if (o.seed >= 0) p.seed = static_cast<std::uint64_t>(o.seed);
+  for (const auto& file : o.params_files) {
+    std::ifstream in(file);
+    if (!in) {
+      throw InputError("cannot read parameter file " + file.string());
+    }
+    nlohmann::json patch = nlohmann::json::parse(in, nullptr, false);
+    if (patch.is_discarded()) {
+      throw InputError(file.string() + " is not valid JSON");
+    }
+    gyrod::sim::apply_json(p, patch);
+  }
+  for (const auto& assignment : o.overrides) {
+    gyrod::sim::apply_override(p, assignment);
+  }
+  return p;
+}
+
+int run(const Options& o) {
+  const auto params = build_params(o);
+  if (o.print_params) {
+    std::cout << gyrod::sim::to_json(params).dump(2) << '\n';
+    return 0;
+  }
+  gyrod::sim::MeasurementSimulator simulator(params);  // validates everything first
+  const auto format = o.format == "png"   ? image_sequence::ImageFormat::png
+                      : o.format == "jpg" ? image_sequence::ImageFormat::jpeg
+                                          : image_sequence::ImageFormat::pgm;
+  image_sequence::Writer writer(o.out, format, o.jpeg_quality);
+
+  std::ofstream truth(o.out / "truth.csv");
+  truth << "file,t,u_incr,x_px\n";
+  {
+    std::ofstream json(o.out / "sim.json");
+    json << gyrod::sim::to_json(params).dump(2) << '\n';
+  }
+
+  cv::Mat image;
+  double u_min = 1e300;
+  double u_max = -1e300;
+  double t_last = 0.0;
+  std::int64_t frames = 0;
+  while (auto frame = simulator.next()) {
+    simulator.render(*frame, image);
+    const std::string name = writer.write(image, frame->sequence, frame->t_s);
+    char row[128];
+    std::snprintf(row, sizeof row, "%s,%.6f,%.9f,%.6f\n", name.c_str(), frame->t_s, frame->true_position_incr,
+                  frame->true_pointer_x_px);
+    truth << row;
+    u_min = std::min(u_min, frame->true_position_incr);
+    u_max = std::max(u_max, frame->true_position_incr);
+    t_last = frame->t_s;
+    ++frames;
+    if (!o.quiet && frames % 250 == 0) {
+      std::fprintf(stderr, "\rgyrosim: %lld frames, t = %.1f s", static_cast<long long>(frames), t_last);
+    }
+  }
+  truth.flush();
+  if (!truth) {
+    throw gyrod::SystemError("cannot write " + (o.out / "truth.csv").string(), errno);
+  }
+  const auto& s = params.signal;
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  std::printf("gyrosim: wrote %lld frames (%lld lost) of a simulated '%s' measurement to %s\n",
+              static_cast<long long>(frames), static_cast<long long>(simulator.nominal_frame_count() - frames),
+              o.signal.c_str(), o.out.c_str());
+  std::printf("  scene '%s' %dx%d, %.3g fps, %.1f s, %s frames, seed %llu\n", o.scene.c_str(), params.scene.width_px,
+              params.scene.height_px, params.timing.fps, t_last, o.format.c_str(),
+              static_cast<unsigned long long>(params.seed));
+  std::printf(
+      "  truth: mean b = %.5f incr, A = %.4f incr, omega = %.8f rad/s (period %.1f s), "
+      "damping = %.3g 1/s\n",
+      s.mean_incr, s.main.amplitude_incr, s.main.omega_rad_s, 2.0 * 3.14159265358979 / s.main.omega_rad_s,
+      s.main.damping_per_s);
+  std::printf("  pointer travelled %.3f .. %.3f incr; scale zero at %.2f px, %.4f px/incr, sign %+d\n", u_min, u_max,
+              params.scene.scale.zero_px, params.scene.scale.px_per_incr, params.scene.scale.sign);
+  std::printf("  files: frames.csv, truth.csv, sim.json and the frames, in %s\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "gyrosim: render a simulated gyro scale display, as a webcam sees it, into an image-sequence\n"
+      "directory with its ground truth. Deterministic by seed. Examples:\n"
+      "  gyrosim --out /tmp/gyro --duration 120\n"
+      "  gyrosim --out /tmp/tape --signal tape-zero --scene hard --format jpg\n"
+      "  gyrosim --out /tmp/x --set scene.polarity=bright --set timing.drop_probability=0.01\n"
+      "  gyrosim --print-params     (every parameter, its value and unit in the name)"};
+  Options o;
+  app.add_option("-o,--out", o.out, "Output directory (created; must not hold a recording yet)");
+  app.add_option("--signal", o.signal, "Signal preset: gyro (Table 2 gyro set) or tape-zero")
+      ->check(CLI::IsMember({"gyro", "tape-zero"}))
+      ->capture_default_str();
+  app.add_option("--scene", o.scene, "Scene preset: clean, or hard (ticks in the pointer rows, JPEG q75, flicker)")
+      ->check(CLI::IsMember({"clean", "hard"}))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s, "Measurement length in seconds (default 900)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fps", o.fps, "Frame rate (default 25)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", o.seed, "Random seed (default 1)")->check(CLI::NonNegativeNumber);
+  app.add_option("--size", o.size, "Frame size WxH, e.g. 1280x720 (default 640x480)");
+  app.add_option("--format", o.format, "Frame files: png (lossless), jpg or pgm")
+      ->check(CLI::IsMember({"png", "jpg", "pgm"}))
+      ->capture_default_str();
+  app.add_option("--jpeg-quality", o.jpeg_quality, "Quality of jpg frame files")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  app.add_option("--params", o.params_files, "JSON file(s) of parameters laid over the presets (as in sim.json)");
+  app.add_option("--set", o.overrides, "Override one parameter: path.key=value (repeatable)");
+  app.add_flag("--print-params", o.print_params, "Print the resulting parameters as JSON and exit");
+  app.add_flag("-q,--quiet", o.quiet, "No progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+  if (!o.print_params && o.out.empty()) {
+    std::cerr << "gyrosim: --out DIR is required (where to write the frames); see --help\n";
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const InputError& e) {
+    std::cerr << "gyrosim: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gyrosim: " << e.what() << '\n';
+    return 1;
+  }
+}
