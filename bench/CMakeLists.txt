@@ -1,4 +1,7 @@
-# Benchmarks print the figures the issues ask for; run them with scripts/run-bench.
-add_executable(bench_sim_render sim_render_bench.cpp)
-gyrod_target_defaults(bench_sim_render)
-target_link_libraries(bench_sim_render PRIVATE gyrod_sim benchmark::benchmark benchmark::benchmark_main)
+# Benchmarks print the figures the issues ask for; scripts/run-bench runs them all.
+# Each area has its own folder; executables are named bench_<area>_<what>.
+add_subdirectory(sim)
+add_subdirectory(readout)
+add_subdirectory(fit)
+add_subdirectory(capture)
+add_subdirectory(daemon)

@@ -2,3 +2,4 @@
 add_executable(gyrosim gyrosim.cpp)
 gyrod_target_defaults(gyrosim)
 target_link_libraries(gyrosim PRIVATE gyrod_sim gyrod_capture CLI11::CLI11)
+add_subdirectory(gyroctl)

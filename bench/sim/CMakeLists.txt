@@ -1,0 +1,3 @@
+add_executable(bench_sim_render sim_render_bench.cpp)
+gyrod_target_defaults(bench_sim_render)
+target_link_libraries(bench_sim_render PRIVATE gyrod_sim benchmark::benchmark benchmark::benchmark_main)

@@ -1,0 +1,1 @@
+# gyrod_core: north sources are added here (target_sources(gyrod_core PRIVATE ...)).

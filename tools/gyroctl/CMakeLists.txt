@@ -1,0 +1,1 @@
+# gyroctl: the surveyor's and admin's client (issues 5 and 7)
