@@ -10,11 +10,22 @@ namespace gyrod::core::north::testing {
 
 inline constexpr double kFreibergLatitudeDeg = 50.92;
 
+/// Table 2's u and t_m (least-squares sigmas), an illustrative alpha_s and z with the
+/// total station's 1e-3 gon, and the latitude and scale sign.
+inline void add_paper_azimuth(NorthInputs& in) {
+  using enum InputId;
+  in.scale_sign = +1;
+  in.set(t_m, {0.16707, 4.2e-4});
+  in.set(u, {0.08114, 1.4e-4});
+  in.set(alpha_s, {307.0987, 1.0e-3});
+  in.set(z, {42.3456, 1.0e-3});
+  in.set(latitude_deg, {kFreibergLatitudeDeg, 0.0});
+}
+
 /// Table 3 with Table 2's u, t_m (least-squares sigmas) and alpha_s, z: a full azimuth.
 inline NorthInputs paper_table3() {
   using enum InputId;
   NorthInputs in;
-  in.scale_sign = +1;
   in.set(w1, {0.01384753, 13e-8});
   in.set(w2, {9.63363625, 13e-8});
   in.set(w1k, {0.01330603, 13e-8});
@@ -23,11 +34,7 @@ inline NorthInputs paper_table3() {
   in.set(u1, {-0.44158, 1.0e-3});
   in.set(alpha_s2, {307.0010, 1.0e-3});
   in.set(u2, {0.58512, 1.0e-3});
-  in.set(t_m, {0.16707, 4.2e-4});
-  in.set(u, {0.08114, 1.4e-4});
-  in.set(alpha_s, {307.0987, 1.0e-3});
-  in.set(z, {42.3456, 1.0e-3});
-  in.set(latitude_deg, {kFreibergLatitudeDeg, 0.0});
+  add_paper_azimuth(in);
   return in;
 }
 
@@ -36,14 +43,9 @@ inline NorthInputs paper_table3() {
 inline NorthInputs paper_printed_constants() {
   using enum InputId;
   NorthInputs in;
-  in.scale_sign = +1;
   in.set(one_plus_kt_kk, {1.08122, 3e-5});
   in.set(c_gon_per_incr, {0.1817, 1.3e-3});
-  in.set(t_m, {0.16707, 4.2e-4});
-  in.set(u, {0.08114, 1.4e-4});
-  in.set(alpha_s, {307.0987, 1.0e-3});
-  in.set(z, {42.3456, 1.0e-3});
-  in.set(latitude_deg, {kFreibergLatitudeDeg, 0.0});
+  add_paper_azimuth(in);
   return in;
 }
 

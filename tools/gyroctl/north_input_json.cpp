@@ -1,0 +1,210 @@
+#include "tools/gyroctl/north_input_json.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace gyrod::tools::gyroctl {
+
+namespace {
+
+using core::north::InputId;
+using core::north::kInputCount;
+using core::north::NorthInputs;
+using core::north::Quantity;
+using nlohmann::json;
+
+constexpr std::string_view kQuantityShape = R"({"value": x, "sigma": s})";
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string unknown_key_message(const std::string& key) {
+  std::string best;
+  std::size_t best_distance = 3;  // suggest only near misses
+  std::vector<std::string_view> known;
+  for (std::size_t i = 0; i < kInputCount; ++i) known.push_back(core::north::input_name(static_cast<InputId>(i)));
+  known.push_back("scale_sign");
+  known.push_back("meta");
+  for (const auto name : known) {
+    const std::string k = lower(key);
+    const bool prefix = k.size() >= 3 && (name.starts_with(k) || k.starts_with(name));  // latitude -> latitude_deg
+    const std::size_t d = k == name ? 0 : prefix ? 1 : edit_distance(k, name);
+    if (d < best_distance) {
+      best_distance = d;
+      best = name;
+    }
+  }
+  std::string message = "unknown key '" + key + "'";
+  if (!best.empty()) message += " (did you mean '" + best + "'?)";
+  return message + "; the keys are listed in docs/north.md and in gyroctl north --help";
+}
+
+std::string shown(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
+double number_at(const json& object, const std::string& key, const std::string& path) {
+  if (!object.contains(key)) {
+    throw InputError(
+        path + "." + key + " is missing" +
+        (key == "sigma" ? std::string(" (give 0 for an exact value); a quantity is ") : "; a quantity is ") +
+        std::string(kQuantityShape));
+  }
+  const json& v = object.at(key);
+  if (!v.is_number()) throw InputError(path + "." + key + " must be a number, not " + shown(v));
+  return v.get<double>();
+}
+
+Quantity quantity_from(const json& value, const std::string& key) {
+  if (!value.is_object()) {
+    throw InputError(key + " must be an object " + std::string(kQuantityShape) + ", not " + shown(value));
+  }
+  for (const auto& [k, v] : value.items()) {
+    if (k != "value" && k != "sigma") {
+      throw InputError("unknown key '" + key + "." + k + "': a quantity is " + std::string(kQuantityShape));
+    }
+  }
+  return {.value = number_at(value, "value", key), .sigma = number_at(value, "sigma", key)};
+}
+
+int scale_sign_from(const json& value) {
+  const json* v = &value;
+  if (value.is_object()) {
+    // {"value": 1, "sigma": 0} is accepted too: a sign has no uncertainty.
+    const Quantity q = quantity_from(value, "scale_sign");
+    if (q.sigma != 0.0) throw InputError("scale_sign.sigma must be 0: a sign has no uncertainty");
+    v = &value.at("value");
+  }
+  if (!v->is_number() || (v->get<double>() != 1.0 && v->get<double>() != -1.0)) {
+    throw InputError(
+        "scale_sign must be +1 (gyro scale counts with the total station's circle) or -1 (against it), "
+        "not " +
+        shown(*v));
+  }
+  return v->get<double>() > 0.0 ? 1 : -1;
+}
+
+// Duplicate keys would silently keep the last value: refuse them while parsing.
+json parse_strict(std::string_view text) {
+  std::vector<std::set<std::string>> keys_seen;
+  std::vector<std::string> path;
+  const json::parser_callback_t callback = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        keys_seen.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+        keys_seen.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        const auto key = parsed.get<std::string>();
+        path.resize(keys_seen.size() - 1);
+        path.push_back(key);
+        if (!keys_seen.back().insert(key).second) {
+          std::string full;
+          for (const auto& p : path) full += (full.empty() ? "" : ".") + p;
+          throw InputError("duplicate key '" + full + "': give each quantity once");
+        }
+        break;
+      }
+      default:
+        break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text.begin(), text.end(), callback);
+  } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
+    std::string what = e.what();
+    if (const auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    throw InputError("not valid JSON: " + what + " (NaN and Infinity are not JSON numbers)");
+  }
+}
+
+}  // namespace
+
+NorthInputs parse_north_inputs(std::string_view text) {
+  const json document = parse_strict(text);
+  if (!document.is_object()) {
+    throw InputError("a measurement set is a JSON object of quantities, not " + shown(document));
+  }
+  NorthInputs inputs;
+  for (const auto& [key, value] : document.items()) {
+    if (key == "meta") continue;  // free-form provenance: station, date, operator, ...
+    if (key == "scale_sign") {
+      inputs.scale_sign = scale_sign_from(value);
+      continue;
+    }
+    const auto id = core::north::input_from_name(key);
+    if (!id) throw InputError(unknown_key_message(key));
+    if (*id == InputId::latitude_deg && value.is_number()) {
+      inputs.set(*id, {.value = value.get<double>(), .sigma = 0.0});  // a plain number: exact
+      continue;
+    }
+    inputs.set(*id, quantity_from(value, key));
+  }
+  return inputs;
+}
+
+NorthInputs read_north_inputs(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw SystemError("cannot read " + file.string() + ": is a directory, not a measurement-set file", EISDIR);
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    const int error = errno;
+    throw SystemError("cannot read " + file.string() + ": " + std::strerror(error), error);
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    const int error = errno;
+    throw SystemError("cannot read " + file.string() + ": " + std::strerror(error), error);
+  }
+  return parse_north_inputs(text.str());
+}
+
+nlohmann::ordered_json north_inputs_to_json(const NorthInputs& inputs, const nlohmann::json& meta) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  if (!meta.empty()) out["meta"] = meta;
+  if (inputs.scale_sign) out["scale_sign"] = *inputs.scale_sign;
+  for (std::size_t i = 0; i < kInputCount; ++i) {
+    if (!inputs.quantities[i]) continue;
+    out[std::string(core::north::input_name(static_cast<InputId>(i)))] = {{"value", inputs.quantities[i]->value},
+                                                                          {"sigma", inputs.quantities[i]->sigma}};
+  }
+  return out;
+}
+
+}  // namespace gyrod::tools::gyroctl
