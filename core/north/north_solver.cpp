@@ -59,7 +59,7 @@ void check_after_evaluation(const NorthPlan& plan, int scale_sign, const OutputV
   if (plan.c == CSource::settings && !(*y[index(OutputId::c_star_gon_per_incr)] > 0.0)) {
     throw InputError("alpha_s1, alpha_s2, u1, u2 give C* = " + number_text(*y[index(OutputId::c_star_gon_per_incr)]) +
                      " gon/incr <= 0 with scale_sign = " + std::to_string(scale_sign) +
-                     ": the scale factor is positive, so either scale_sign is " + std::to_string(-scale_sign) +
+                     ": the scale factor is positive, so either scale_sign is " + (scale_sign > 0 ? "-1" : "+1") +
                      " or u1 and u2 (or alpha_s1 and alpha_s2) are swapped");
   }
   for (std::size_t i = 0; i < kOutputCount; ++i) {

@@ -95,9 +95,11 @@ void add_rows(std::string& out, const NorthResult& result, const auto& labels) {
     const OutputEstimate* o = result.find(label.id);
     if (o == nullptr) continue;
     const std::string mc = o->monte_carlo ? sigma_text(o->monte_carlo->sigma) : std::string("-");
-    out += format("  %-34s %-9s %16s  %9s  %9s  %s\n", std::string(label.text).c_str(), unit_text(label.unit).c_str(),
-                  value_text(o->value, o->sigma).c_str(), sigma_text(o->sigma).c_str(), mc.c_str(),
-                  equation_text(result, label).c_str());
+    std::string row = format("  %-34s %-9s %16s  %9s  %9s  %s", std::string(label.text).c_str(),
+                             unit_text(label.unit).c_str(), value_text(o->value, o->sigma).c_str(),
+                             sigma_text(o->sigma).c_str(), mc.c_str(), equation_text(result, label).c_str());
+    row.erase(row.find_last_not_of(' ') + 1);
+    out += row + "\n";
   }
 }
 
