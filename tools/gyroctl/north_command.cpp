@@ -76,7 +76,9 @@ int run_north(const NorthOptions& options) {
 void add_north_command(CLI::App& app) {
   auto options = std::make_shared<NorthOptions>();
   CLI::App* north = app.add_subcommand("north", kDescription);
-  north->add_option("FILE", options->file, "Measurement set (JSON), e.g. docs/examples/north-table3.json")->required();
+  north
+      ->add_option("FILE", options->file, "Measurement set (JSON), e.g. docs/examples/north-table3.json; - reads stdin")
+      ->required();
   north->add_flag("--json", options->json, "Print the results as JSON instead of a table");
   north->add_option("--mc-samples", options->mc_samples, "Monte Carlo samples for the cross-check; 0: none")
       ->check(CLI::Range(0, 10000000))

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstring>
 #include <fstream>
+#include <iostream>
 #include <set>
-#include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "core/error.hpp"
@@ -177,22 +177,31 @@ NorthInputs parse_north_inputs(std::string_view text) {
 }
 
 NorthInputs read_north_inputs(const std::filesystem::path& file) {
+  constexpr std::size_t kMaxBytes = 1 << 20;  // a measurement set is a few kB; /dev/zero is not one
+  const bool from_stdin = file == "-";
+  const std::string name = from_stdin ? std::string("stdin") : file.string();
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw SystemError("cannot read " + file.string() + ": is a directory, not a measurement-set file", EISDIR);
+  if (!from_stdin && std::filesystem::is_directory(file, ec)) {
+    throw SystemError("cannot read " + name + ": is a directory, not a measurement-set file", EISDIR);
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw SystemError("cannot read " + file.string() + ": " + std::strerror(error), error);
+  std::ifstream file_stream;
+  if (!from_stdin) {
+    file_stream.open(file, std::ios::binary);
+    if (!file_stream) {
+      const int error = errno;
+      throw SystemError("cannot read " + name + ": " + std::generic_category().message(error), error);
+    }
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::istream& in = from_stdin ? std::cin : file_stream;
+  std::string text(kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) {
     const int error = errno;
-    throw SystemError("cannot read " + file.string() + ": " + std::strerror(error), error);
+    throw SystemError("cannot read " + name + ": " + std::generic_category().message(error), error);
   }
-  return parse_north_inputs(text.str());
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxBytes) throw InputError("larger than 1 MiB: not a measurement set");
+  return parse_north_inputs(text);
 }
 
 nlohmann::ordered_json north_inputs_to_json(const NorthInputs& inputs, const nlohmann::json& meta) {

@@ -16,7 +16,7 @@ namespace gyrod::tools::gyroctl {
 /// Parses the text of a measurement set. Values are checked by the core (solve_north).
 [[nodiscard]] core::north::NorthInputs parse_north_inputs(std::string_view text);
 
-/// Reads and parses `file`; SystemError if it cannot be read.
+/// Reads and parses `file` ("-": stdin); SystemError if it cannot be read.
 [[nodiscard]] core::north::NorthInputs read_north_inputs(const std::filesystem::path& file);
 
 /// The measurement set as a file (the inverse of parse_north_inputs): for exports.

@@ -137,6 +137,12 @@ expect_rejected(None, work, "directory")
 
 rc, out, err = run()
 check(rc != 0 and "FILE" in err, "no FILE: usage error")
+p = subprocess.run([GYROCTL, "north", "-", "--json", "--mc-samples", "0"], input=open(TABLE3).read(),
+                   capture_output=True, text=True, timeout=60)
+check(p.returncode == 0 and near(json.loads(p.stdout or "{}").get("c_gon_per_incr"), 0.17909, 5e-6), "- reads stdin")
+big = write("big.json", "{" + " " * (1 << 21) + "}")
+rc, out, err = run(big)
+check(rc != 0 and out == "" and "larger than 1 MiB" in err, f"a huge file is refused: {err}")
 rc, out, err = run("--help")
 check(rc == 0 and "north-table3.json" in out, "--help teaches with the example")
 
