@@ -1,1 +1,13 @@
-# gyrod_core: readout sources are added here (target_sources(gyrod_core PRIVATE ...)).
+# gyrod_core: the pointer readout (issue 3); docs/readout.md explains the stages.
+target_sources(gyrod_core PRIVATE
+  readout_status.cpp
+  readout_config.cpp
+  column_profile.cpp
+  line_profile_model.cpp
+  line_fit.cpp
+  line_search.cpp
+  tick_comb.cpp
+  camera_shift_monitor.cpp
+  pointer_readout.cpp
+  line_position_bound.cpp
+)

@@ -1,0 +1,56 @@
+#include "core/readout/camera_shift_monitor.hpp"
+
+#include <cmath>
+
+namespace gyrod::core::readout {
+
+CameraShiftMonitor::CameraShiftMonitor(const ScaleConfig& scale, PixelRange tick_rows, Polarity polarity,
+                                       double threshold_px, double min_amplitude_dn)
+    : scale_(scale),
+      rows_(tick_rows),
+      polarity_(polarity),
+      threshold_px_(threshold_px),
+      min_amplitude_dn_(min_amplitude_dn) {}
+
+void CameraShiftMonitor::reserve(int width) {
+  profile_.reserve(width);
+  comb_.configure(scale_.px_per_incr, width);
+}
+
+void CameraShiftMonitor::reset() {
+  has_reference_ = false;
+  unwrapped_shift_px_ = 0.0;
+  last_ = CameraShift{};
+}
+
+const CameraShift& CameraShiftMonitor::update(const cv::Mat& frame, PixelRange exclude) {
+  const int width = profile_.width();
+  const PixelRange columns{0, width};
+  profile_.compute(frame, rows_, columns);
+  const CombMeasurement m = comb_.measure(profile_.mean(), columns, exclude, polarity_);
+  CameraShift now = last_;
+  now.valid = m.valid && m.amplitude_dn >= min_amplitude_dn_;
+  now.comb_amplitude_dn = m.amplitude_dn;
+  if (!now.valid) {
+    last_ = now;
+    return last_;
+  }
+  const double pitch = scale_.px_per_incr;
+  now.scale_offset_px = wrap_to_pitch(m.offset_px - scale_.zero_px, pitch);
+  if (!has_reference_) {
+    has_reference_ = true;
+    reference_offset_px_ = m.offset_px;
+    unwrapped_shift_px_ = 0.0;
+  } else {
+    // Follow the shift continuously: the change since the last check, wrapped.
+    const double wrapped = wrap_to_pitch(m.offset_px - reference_offset_px_, pitch);
+    unwrapped_shift_px_ += wrap_to_pitch(wrapped - unwrapped_shift_px_, pitch);
+  }
+  now.shift_px = unwrapped_shift_px_;
+  now.shift_sd_px = m.offset_sd_px * std::sqrt(2.0);  // difference of two checks
+  now.moved = std::abs(now.shift_px) > threshold_px_;
+  last_ = now;
+  return last_;
+}
+
+}  // namespace gyrod::core::readout
