@@ -6,3 +6,7 @@ target_link_libraries(gyrod_bench_readout PUBLIC gyrod_core gyrod_sim ext::openc
 add_executable(bench_readout_accuracy readout_accuracy_bench.cpp)
 gyrod_target_defaults(bench_readout_accuracy)
 target_link_libraries(bench_readout_accuracy PRIVATE gyrod_bench_readout)
+
+add_executable(bench_readout_speed readout_speed_bench.cpp)
+gyrod_target_defaults(bench_readout_speed)
+target_link_libraries(bench_readout_speed PRIVATE gyrod_bench_readout)
