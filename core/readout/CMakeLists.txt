@@ -10,4 +10,5 @@ target_sources(gyrod_core PRIVATE
   camera_shift_monitor.cpp
   pointer_readout.cpp
   line_position_bound.cpp
+  scale_calibration.cpp
 )
