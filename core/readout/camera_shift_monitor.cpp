@@ -1,5 +1,6 @@
 #include "core/readout/camera_shift_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gyrod::core::readout {
@@ -17,7 +18,30 @@ void CameraShiftMonitor::reserve(int width) {
   comb_.configure(scale_.px_per_incr, width);
 }
 
+double CameraShiftMonitor::recent_scatter(double shift_px) {
+  // Scatter of one check from the differences of successive checks, robustly (a step
+  // of the camera is one outlier): 1.4826 median |d| / sqrt(2).
+  if (has_last_shift_) {
+    differences_[next_difference_] = std::abs(shift_px - last_shift_px_);
+    next_difference_ = (next_difference_ + 1) % kHistory;
+    difference_count_ = std::min(difference_count_ + 1, kHistory);
+  }
+  has_last_shift_ = true;
+  last_shift_px_ = shift_px;
+  if (difference_count_ < 4) {
+    return kNaN;
+  }
+  std::array<double, kHistory> sorted = differences_;
+  const auto end = sorted.begin() + static_cast<std::ptrdiff_t>(difference_count_);
+  const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(difference_count_ / 2);
+  std::nth_element(sorted.begin(), mid, end);
+  return 1.4826 * *mid / std::sqrt(2.0);
+}
+
 void CameraShiftMonitor::reset() {
+  has_last_shift_ = false;
+  difference_count_ = 0;
+  next_difference_ = 0;
   has_reference_ = false;
   unwrapped_shift_px_ = 0.0;
   last_ = CameraShift{};
@@ -47,7 +71,7 @@ const CameraShift& CameraShiftMonitor::update(const cv::Mat& frame, PixelRange e
     unwrapped_shift_px_ += wrap_to_pitch(wrapped - unwrapped_shift_px_, pitch);
   }
   now.shift_px = unwrapped_shift_px_;
-  now.shift_sd_px = m.offset_sd_px * std::sqrt(2.0);  // difference of two checks
+  now.shift_sd_px = recent_scatter(now.shift_px);
   now.moved = std::abs(now.shift_px) > threshold_px_;
   last_ = now;
   return last_;

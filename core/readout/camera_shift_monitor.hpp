@@ -6,6 +6,7 @@
 // half a pitch from one check to the next. A larger jump in one go is seen modulo the
 // pitch (ticks all look alike): recalibrate the scale after a knock.
 
+#include <array>
 #include <limits>
 
 #include <opencv2/core/mat.hpp>
@@ -18,9 +19,9 @@ namespace gyrod::core::readout {
 
 struct CameraShift {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  bool valid = false;      ///< a comb was measured in this check
-  double shift_px = kNaN;  ///< since the reference check (the first of the measurement)
-  double shift_sd_px = kNaN;
+  bool valid = false;             ///< a comb was measured in this check
+  double shift_px = kNaN;         ///< since the reference check (the first of the measurement)
+  double shift_sd_px = kNaN;      ///< scatter of recent checks (NaN until 5 checks)
   double scale_offset_px = kNaN;  ///< ticks against the configured scale: (tick - zero_px) wrapped to +-pitch/2
   double comb_amplitude_dn = kNaN;
   bool moved = false;  ///< |shift_px| > threshold
@@ -47,6 +48,10 @@ class CameraShiftMonitor {
   [[nodiscard]] PixelRange tick_rows() const { return rows_; }
 
  private:
+  static constexpr std::size_t kHistory = 16;
+  static constexpr double kNaN = CameraShift::kNaN;
+  double recent_scatter(double shift_px);
+
   ScaleConfig scale_;
   PixelRange rows_;
   Polarity polarity_;
@@ -57,6 +62,11 @@ class CameraShiftMonitor {
   bool has_reference_ = false;
   double reference_offset_px_ = 0.0;
   double unwrapped_shift_px_ = 0.0;
+  std::array<double, kHistory> differences_{};  // |change| between successive checks
+  std::size_t difference_count_ = 0;
+  std::size_t next_difference_ = 0;
+  bool has_last_shift_ = false;
+  double last_shift_px_ = 0.0;
   CameraShift last_;
 };
 

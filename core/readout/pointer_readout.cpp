@@ -343,8 +343,8 @@ void PointerReadout::acquire(const cv::Mat& frame, PointerReading& out) {
     const int reach = fit_half_width() + 1;
     const PixelRange exclude =
         found.best.found ? PixelRange{found.best.column - reach, found.best.column + reach + 1} : PixelRange{};
-    const CombMeasurement comb = comb_.measure(mean, valid_, exclude, config_.polarity);
-    const bool seen = comb.valid && comb.amplitude_dn >= t.tick_detect_dn;
+    const CombMeasurement comb = comb_.detect(mean, valid_, exclude, config_.polarity, t.tick_detect_dn);
+    const bool seen = comb.valid;
     if (t.tick_masking == TickMasking::on || seen) {
       masking_active_ = true;
       // Where the band shows the ticks; the configured scale if it does not.

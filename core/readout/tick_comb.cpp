@@ -38,22 +38,21 @@ CombMeasurement TickComb::measure(std::span<const double> profile, PixelRange co
   const int hi = std::min(columns.end, width) - d;
   // Darkness for dark ticks, brightness for bright ones: ticks become peaks.
   const double sign = polarity == Polarity::dark ? -1.0 : 1.0;
+  auto high_pass = [&](int x) {
+    const auto i = static_cast<std::size_t>(x);
+    return sign *
+           (profile[i] - 0.5 * (profile[i - static_cast<std::size_t>(d)] + profile[i + static_cast<std::size_t>(d)]));
+  };
+  // h(x) uses x - d .. x + d; leave out every h that touches the excluded columns.
+  auto excluded = [&](int x) { return !exclude.empty() && x + d >= exclude.begin && x - d < exclude.end; };
   double re = 0.0;
   double im = 0.0;
-  double sum_h = 0.0;
-  double sum_hh = 0.0;
   int n = 0;
   for (int x = lo; x < hi; ++x) {
-    // h(x) uses x - d .. x + d; leave out every h that touches the excluded columns.
-    if (!exclude.empty() && x + d >= exclude.begin && x - d < exclude.end) {
-      continue;
-    }
-    const auto i = static_cast<std::size_t>(x);
-    const double h = sign * (profile[i] - 0.5 * (profile[i - d] + profile[i + d]));
-    re += h * cos_[i];
-    im -= h * sin_[i];
-    sum_h += h;
-    sum_hh += h * h;
+    if (excluded(x)) continue;
+    const double h = high_pass(x);
+    re += h * cos_[static_cast<std::size_t>(x)];
+    im -= h * sin_[static_cast<std::size_t>(x)];
     ++n;
   }
   m.columns_used = n;
@@ -70,17 +69,21 @@ CombMeasurement TickComb::measure(std::span<const double> profile, PixelRange co
     offset += pitch_px_;
   }
   m.offset_px = offset;
-  // Noise of the phase: the part of h not explained by the fundamental, projected on
-  // the quadrature direction: sd(phase) ~ sigma_h sqrt(2 / n) / (n amplitude_h / 2).
-  const double mean_h = sum_h / n;
-  const double explained = 2.0 * magnitude * magnitude / n;
-  const double residual = std::max(0.0, sum_hh - n * mean_h * mean_h - explained) / n;
-  if (magnitude > 0.0) {
-    const double phase_sd = std::sqrt(residual * n / 2.0) / magnitude;
-    m.offset_sd_px = phase_sd * pitch_px_ / (2.0 * std::numbers::pi);
-  }
   m.valid = magnitude > 0.0;
   return m;
+}
+
+CombMeasurement TickComb::detect(std::span<const double> profile, PixelRange columns, PixelRange exclude,
+                                 Polarity polarity, double min_amplitude_dn) const {
+  const int middle = (columns.begin + columns.end) / 2;
+  const CombMeasurement left = measure(profile, {columns.begin, middle}, exclude, polarity);
+  const CombMeasurement right = measure(profile, {middle, columns.end}, exclude, polarity);
+  CombMeasurement whole = measure(profile, columns, exclude, polarity);
+  const bool both =
+      left.valid && right.valid && left.amplitude_dn >= min_amplitude_dn && right.amplitude_dn >= min_amplitude_dn;
+  const bool same_phase = std::abs(wrap_to_pitch(left.offset_px - right.offset_px, pitch_px_)) < 0.1 * pitch_px_;
+  whole.valid = whole.valid && both && same_phase && whole.amplitude_dn >= min_amplitude_dn;
+  return whole;
 }
 
 void TickComb::mask_ticks(double offset_px, double half_width_px, std::span<std::uint8_t> use) const {

@@ -23,7 +23,6 @@ struct CombMeasurement {
   bool valid = false;
   double amplitude_dn = 0.0;  ///< amplitude of the tick-frequency component of h, DN
   double offset_px = 0.0;     ///< tick position modulo the pitch, in [0, pitch)
-  double offset_sd_px = 0.0;  ///< from the high-passed profile's residual noise
   int columns_used = 0;
 };
 
@@ -37,6 +36,13 @@ class TickComb {
   /// pointer and its surroundings). `profile` is indexed by image column.
   [[nodiscard]] CombMeasurement measure(std::span<const double> profile, PixelRange columns, PixelRange exclude,
                                         Polarity polarity) const;
+
+  /// Whether the columns show a comb: amplitude >= min_amplitude_dn in both halves of
+  /// `columns`, at the same phase (within a tenth of the pitch). One stray line (a
+  /// second mark, a hair) shows in one half only. Returns the whole range's measurement
+  /// (valid = false if no comb).
+  [[nodiscard]] CombMeasurement detect(std::span<const double> profile, PixelRange columns, PixelRange exclude,
+                                       Polarity polarity, double min_amplitude_dn) const;
 
   /// Marks columns whose centre lies within `half_width_px` of a tick at offset + m pitch
   /// as 0 in `use` (over all of `use`); others are left as they are.
