@@ -191,8 +191,9 @@ SceneResult run_scene(const std::string& preset, const Options& options) {
     const double gain = 1.0 + params.scene.flicker_fraction *
                                   std::sin(2.0 * 3.14159265358979323846 * params.scene.flicker_hz * frame->t_s);
     const int half = std::clamp(static_cast<int>(std::ceil(4.0 * params.scene.pointer_sigma_px)) + 2, 6, 127);
-    const auto b = bound.at(truth, gain, half, false);
-    const auto bm = bound.at(truth, gain, half, true);
+    using Ticks = gyrod::bench::SceneBound::Ticks;
+    const auto b = bound.at(truth, gain, half, ticks ? Ticks::known : Ticks::absent);
+    const auto bm = bound.at(truth, gain, half, Ticks::masked);
     crb_sq += b.full_px * b.full_px;
     crb_masked_sq += bm.full_px * bm.full_px;
     approx_sq += b.approximation_px * b.approximation_px;
@@ -230,7 +231,10 @@ void print(const SceneResult& r, double rms_target, double locking_target, bool 
   for (const auto& [reason, count] : r.ours.failure_reasons) {
     std::printf("    %-40s %12d\n", reason.c_str(), count);
   }
-  std::printf("%-44s %12.5f\n", "Cramer-Rao bound, fit window, 5 params [px]", r.crb_rms_px);
+  std::printf(
+      "%-44s %12.5f\n",
+      r.ticks_in_rows ? "Cramer-Rao bound, 5 params, ticks known [px]" : "Cramer-Rao bound, fit window, 5 params [px]",
+      r.crb_rms_px);
   if (r.ticks_in_rows) {
     std::printf("%-44s %12.5f\n", "Cramer-Rao bound, tick columns masked [px]", r.crb_masked_rms_px);
   }
@@ -255,7 +259,15 @@ void print(const SceneResult& r, double rms_target, double locking_target, bool 
 
 int main(int argc, char** argv) {
   Options options;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; i += 2) {
+    if (std::strncmp(argv[i], "--benchmark", 11) == 0) {  // scripts/run-bench passes its arguments to all
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s: %s needs a value\n", argv[0], argv[i]);
+      return 2;
+    }
     if (std::strcmp(argv[i], "--frames") == 0) {
       options.frames = std::atoi(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--stride") == 0) {

@@ -93,11 +93,16 @@ void row(const char* what, const Timing& t, const char* target) {
 
 int main(int argc, char** argv) {
   int frames = 1000;
-  if (argc == 3 && std::strcmp(argv[1], "--frames") == 0) {
-    frames = std::max(50, std::atoi(argv[2]));
-  } else if (argc != 1) {
-    std::fprintf(stderr, "usage: %s [--frames N]\n", argv[0]);
-    return 2;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--benchmark", 11) == 0) {
+      continue;  // scripts/run-bench passes its arguments to every bench
+    }
+    if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
+      frames = std::max(50, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "usage: %s [--frames N]\n", argv[0]);
+      return 2;
+    }
   }
   cv::setNumThreads(1);  // one core, also for OpenCV's own loops
   std::printf("readout speed, 640x480 CV_8UC1, one thread (pin with taskset -c 1), %d frames per case\n", frames);

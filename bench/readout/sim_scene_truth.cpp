@@ -38,24 +38,31 @@ SceneBound::SceneBound(const sim::SceneParams& scene) : scene_(scene), masked_(t
   if (scene.polarity != sim::Polarity::dark_on_bright || scene.black_dn != 0.0) {
     throw InputError("SceneBound: only dark pointers on a ground with black_dn = 0 (the benchmark's scenes)");
   }
-  sim::SceneParams bare = scene;
-  bare.pointer_depth = 0.0;
-  bare.tick_depth = 0.0;
-  bare.digits = false;
-  sim::DisplayRenderer renderer(bare);
-  sim::FrameExposure exposure;
-  exposure.pointer_x_px[0] = -100.0;
-  cv::Mat irradiance;
-  renderer.render_irradiance(exposure, irradiance);
-  ground_.assign(static_cast<std::size_t>(scene.width_px), 0.0);
-  for (int y = scene.pointer_top_px; y < scene.pointer_bottom_px; ++y) {
-    for (int x = 0; x < scene.width_px; ++x) ground_[static_cast<std::size_t>(x)] += irradiance.at<float>(y, x);
-  }
-  for (double& g : ground_) g /= scene.pointer_bottom_px - scene.pointer_top_px;
+  // Band means of the noise-free light without the pointer: bare, and with the ticks.
+  auto band_mean = [&](bool ticks) {
+    sim::SceneParams s = scene;
+    s.pointer_depth = 0.0;
+    s.digits = false;
+    if (!ticks) s.tick_depth = 0.0;
+    sim::DisplayRenderer renderer(s);
+    sim::FrameExposure exposure;
+    exposure.pointer_x_px[0] = -100.0;
+    cv::Mat irradiance;
+    renderer.render_irradiance(exposure, irradiance);
+    std::vector<double> mean(static_cast<std::size_t>(scene.width_px), 0.0);
+    for (int y = scene.pointer_top_px; y < scene.pointer_bottom_px; ++y) {
+      for (int x = 0; x < scene.width_px; ++x) mean[static_cast<std::size_t>(x)] += irradiance.at<float>(y, x);
+    }
+    for (double& m : mean) m /= scene.pointer_bottom_px - scene.pointer_top_px;
+    return mean;
+  };
+  ground_ = band_mean(false);
+  shape_ = band_mean(true);
+  for (std::size_t x = 0; x < shape_.size(); ++x) shape_[x] /= ground_[x];
   noise_dn_ = std::sqrt(scene.read_noise_dn * scene.read_noise_dn + 1.0 / 12.0);  // read noise and 8-bit rounding
 }
 
-core::readout::LineBound SceneBound::at(double x_px, double gain, int half_window_px, bool mask_ticks) const {
+core::readout::LineBound SceneBound::at(double x_px, double gain, int half_window_px, Ticks ticks) const {
   const auto c = static_cast<std::size_t>(std::lround(x_px));
   core::readout::LineBoundScene s;
   s.polarity = core::readout::Polarity::dark;
@@ -67,8 +74,10 @@ core::readout::LineBound SceneBound::at(double x_px, double gain, int half_windo
   s.rows = scene_.pointer_bottom_px - scene_.pointer_top_px;
   s.centre_px = x_px;
   s.half_window_px = half_window_px;
-  if (mask_ticks) {
+  if (ticks == Ticks::masked) {
     s.masked_columns = masked_;
+  } else if (ticks == Ticks::known) {
+    s.ground_shape = [this](int column) { return shape_[static_cast<std::size_t>(column)]; };
   }
   return core::readout::line_position_bound(s);
 }

@@ -26,13 +26,20 @@ class SceneBound {
  public:
   explicit SceneBound(const sim::SceneParams& scene);
 
+  enum class Ticks {
+    absent,  ///< as if the pointer rows showed no ticks (a flat ground)
+    masked,  ///< tick columns left out, ground flat
+    known,   ///< the ticks' shape known exactly (what a learned background approaches)
+  };
+
   /// Bound for the pointer at `x_px` in a frame with illumination gain `gain`, with the
-  /// fit's half-window `half_window_px` and, optionally, tick columns masked.
-  [[nodiscard]] core::readout::LineBound at(double x_px, double gain, int half_window_px, bool mask_ticks) const;
+  /// fit's half-window `half_window_px`.
+  [[nodiscard]] core::readout::LineBound at(double x_px, double gain, int half_window_px, Ticks ticks) const;
 
  private:
   sim::SceneParams scene_;
   std::vector<double> ground_;  // band-mean irradiance without pointer and ticks, per column
+  std::vector<double> shape_;   // band-mean irradiance with ticks / without, per column
   std::vector<int> masked_;
   double noise_dn_;
 };

@@ -413,8 +413,7 @@ double PointerReadout::prepare_window(const cv::Mat& frame, PixelRange window, F
   return clipped_pixels / (static_cast<double>(window.size()) * profile.rows());
 }
 
-PointerReadout::FitOutcome PointerReadout::fit_candidate(const cv::Mat& frame, const LineCandidate& candidate,
-                                                         PointerReading& out) {
+void PointerReadout::fit_candidate(const cv::Mat& frame, const LineCandidate& candidate, PointerReading& out) {
   const ReadoutTuning& t = config_.tuning;
   out.candidate_px = candidate.centre_px;
   out.match_score = candidate.score;
@@ -430,7 +429,7 @@ PointerReadout::FitOutcome PointerReadout::fit_candidate(const cv::Mat& frame, c
     window = {c - half, c + half + 1};
     if (!covers(valid_, window)) {
       out.status = ReadoutStatus::pointer_at_edge;
-      return FitOutcome::rejected;
+      return;
     }
     if (!covers(computed_, window)) {
       profile_.compute(frame, config_.pointer_rows, window);
@@ -443,7 +442,7 @@ PointerReadout::FitOutcome PointerReadout::fit_candidate(const cv::Mat& frame, c
     for (int i = 0; i < window.size(); ++i) out.masked_columns += window_use_[static_cast<std::size_t>(i)] == 0 ? 1 : 0;
     if (clipped_fraction > t.max_saturated_fraction) {
       out.status = ReadoutStatus::saturated;
-      return FitOutcome::rejected;
+      return;
     }
     const ColumnProfile& profile = ground == FitGround::tick_free_rows ? free_profile_ : profile_;
     LineFitRequest request;
@@ -476,7 +475,6 @@ PointerReadout::FitOutcome PointerReadout::fit_candidate(const cv::Mat& frame, c
   if (out.ok()) {
     update_noise(out.ground, fit);
   }
-  return out.ok() ? FitOutcome::ok : FitOutcome::rejected;
 }
 
 void PointerReadout::fill_from_fit(const LineFitResult& fit, PointerReading& out) {

@@ -62,14 +62,12 @@ class PointerReadout {
   [[nodiscard]] const CameraShift& camera_shift() const;
 
  private:
-  enum class FitOutcome { ok, rejected };
-
   bool check_frame(const cv::Mat& frame, PointerReading& out);
   void warm_up(int width, int height);
   bool track(const cv::Mat& frame, PointerReading& out);
   void acquire(const cv::Mat& frame, PointerReading& out);
   void rebuild_use(bool with_ticks, double tick_offset_px);
-  FitOutcome fit_candidate(const cv::Mat& frame, const LineCandidate& candidate, PointerReading& out);
+  void fit_candidate(const cv::Mat& frame, const LineCandidate& candidate, PointerReading& out);
   void fill_from_fit(const LineFitResult& fit, PointerReading& out);
   void judge(PointerReading& out, const LineFitResult& fit) const;
   void learn_width(double width_px);
@@ -101,7 +99,6 @@ class PointerReadout {
   double sigma_px_ = 1.5;  // learned pointer width
   bool tracking_ = false;
   double last_px_ = 0.0;
-  bool masking_decided_ = false;
   bool masking_active_ = false;
   double tick_offset_px_ = 0.0;  // ticks at tick_offset_px_ + m pitch
   double mask_shift_px_ = 0.0;   // camera shift when the mask was built

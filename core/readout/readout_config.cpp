@@ -69,9 +69,9 @@ void validate(const ReadoutConfig& c) {
   require(c.scale.sign == 1 || c.scale.sign == -1, "scale.sign",
           "must be 1 (increments grow to the right) or -1 (to the left)");
 
-  require(c.image_width_px == 0 || (c.image_width_px >= 32 && c.image_width_px <= 16384), "image width",
+  require(c.image_width_px == 0 || (c.image_width_px >= 32 && c.image_width_px <= 16384), "image_width_px",
           "must be 0 (take it from the first frame) or 32..16384");
-  require(c.image_height_px == 0 || (c.image_height_px >= 1 && c.image_height_px <= 16384), "image height",
+  require(c.image_height_px == 0 || (c.image_height_px >= 1 && c.image_height_px <= 16384), "image_height_px",
           "must be 0 (take it from the first frame) or 1..16384");
   require(c.pointer_rows.begin >= 0 && c.pointer_rows.end > c.pointer_rows.begin, "pointer.rows",
           "= [y0, y1] needs 0 <= y0 < y1 (half-open: y1 is one past the last row)");

@@ -10,7 +10,6 @@
 namespace gyrod::core::readout {
 namespace {
 
-using testing::render_at;
 using testing::scene_preset;
 
 TEST(CameraShiftMonitor, MeasuresSubPixelShifts) {
@@ -18,18 +17,19 @@ TEST(CameraShiftMonitor, MeasuresSubPixelShifts) {
   CameraShiftMonitor monitor({.zero_px = 320.0, .px_per_incr = 15.625, .sign = 1},
                              {scene.short_tick_top_px, scene.tick_bottom_px}, Polarity::dark, 0.3);
   monitor.reserve(scene.width_px);
-  const CameraShift first = monitor.update(render_at(scene, 300.0, 1, 0.0), {});
+  testing::FrameMaker frames(scene);
+  const CameraShift first = monitor.update(frames.at(300.0, 1, 0.0), {});
   ASSERT_TRUE(first.valid);
   EXPECT_EQ(first.shift_px, 0.0);
   EXPECT_NEAR(first.scale_offset_px, 0.0, 0.02);  // the ticks sit where the config says
   // Still camera, fresh noise: the scatter of the checks becomes known and is small.
   CameraShift still;
-  for (int i = 0; i < 8; ++i) still = monitor.update(render_at(scene, 300.0, 10 + static_cast<std::uint64_t>(i)), {});
+  for (int i = 0; i < 8; ++i) still = monitor.update(frames.at(300.0, 10 + static_cast<std::uint64_t>(i)), {});
   EXPECT_NEAR(still.shift_px, 0.0, 0.01);
   EXPECT_GT(still.shift_sd_px, 0.0);
   EXPECT_LT(still.shift_sd_px, 0.01);
   for (double shift : {0.05, 0.2, -0.37, 1.1}) {
-    const CameraShift s = monitor.update(render_at(scene, 300.0, 2, shift), {});
+    const CameraShift s = monitor.update(frames.at(300.0, 2, shift), {});
     ASSERT_TRUE(s.valid);
     EXPECT_NEAR(s.shift_px, shift, 0.01) << shift;
     EXPECT_EQ(s.moved, std::abs(shift) > 0.3) << shift;
@@ -41,11 +41,12 @@ TEST(CameraShiftMonitor, FollowsADriftBeyondOnePitch) {
   CameraShiftMonitor monitor({.zero_px = 320.0, .px_per_incr = 15.625, .sign = 1},
                              {scene.short_tick_top_px, scene.tick_bottom_px}, Polarity::dark, 0.3);
   monitor.reserve(scene.width_px);
+  testing::FrameMaker frames(scene);
   CameraShift s;
-  for (int i = 0; i <= 8; ++i) s = monitor.update(render_at(scene, 300.0, 3, 3.0 * i), {});  // 24 px in 3-px steps
+  for (int i = 0; i <= 8; ++i) s = monitor.update(frames.at(300.0, 3, 3.0 * i), {});  // 24 px in 3-px steps
   EXPECT_NEAR(s.shift_px, 24.0, 0.03);
   monitor.reset();
-  EXPECT_EQ(monitor.update(render_at(scene, 300.0, 3, 24.0), {}).shift_px, 0.0);
+  EXPECT_EQ(monitor.update(frames.at(300.0, 3, 24.0), {}).shift_px, 0.0);
 }
 
 TEST(CameraShiftMonitor, NoTicksNoVerdict) {
@@ -53,7 +54,8 @@ TEST(CameraShiftMonitor, NoTicksNoVerdict) {
   scene.tick_depth = 0.0;
   CameraShiftMonitor monitor({.zero_px = 320.0, .px_per_incr = 15.625, .sign = 1}, {165, 215}, Polarity::dark, 0.3);
   monitor.reserve(scene.width_px);
-  const CameraShift s = monitor.update(render_at(scene, 300.0), {});
+  testing::FrameMaker frames(scene);
+  const CameraShift s = monitor.update(frames.at(300.0), {});
   EXPECT_FALSE(s.valid);
   EXPECT_FALSE(s.moved);
   EXPECT_TRUE(std::isnan(s.shift_px));

@@ -51,10 +51,11 @@ TEST(PointerReadout, NegativeSignFlipsTheIncrements) {
 
 TEST(PointerReadout, TracksAMovingPointerAndReacquiresAfterAJump) {
   const auto scene = scene_preset("clean");
+  testing::FrameMaker frames(scene);
   PointerReadout readout(config_for(scene));
   for (int i = 0; i < 30; ++i) {
     const double x = 300.0 + 0.07 * i;
-    const PointerReading r = readout.process(render_at(scene, x, 100 + static_cast<std::uint64_t>(i)));
+    const PointerReading r = readout.process(frames.at(x, 100 + static_cast<std::uint64_t>(i)));
     ASSERT_TRUE(r.ok()) << i;
     EXPECT_EQ(r.mode, i == 0 ? ReadoutMode::acquired : ReadoutMode::tracked) << i;
     EXPECT_NEAR(r.position_px, x, kCleanTolerancePx);
@@ -94,12 +95,13 @@ TEST(PointerReadout, BrightLightMarkOnDarkScale) {
 TEST(PointerReadout, TicksInsideThePointerRows) {
   // The hard scene: ticks cross the pointer rows; a thin template would lock onto them.
   const auto scene = scene_preset("hard");
+  testing::FrameMaker frames(scene);
   PointerReadout readout(config_for(scene));
   double worst = 0.0;
   int learned = 0;
   for (int i = 0; i < 120; ++i) {
     const double x = 290.0 + 0.35 * i;  // sweeps across several ticks, every sub-pixel phase
-    const PointerReading r = readout.process(render_at(scene, x, 1000 + static_cast<std::uint64_t>(i)));
+    const PointerReading r = readout.process(frames.at(x, 1000 + static_cast<std::uint64_t>(i)));
     ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
     worst = std::max(worst, std::abs(r.position_px - x));
     learned += r.ground == FitGround::learned ? 1 : 0;
@@ -122,9 +124,10 @@ TEST(PointerReadout, TickMaskingOffInHardSceneIsWorse) {
   double full_sq = 0.0;
   int plain_ok = 0;
   const int frames = 40;
+  testing::FrameMaker maker(scene);
   for (int i = 0; i < frames; ++i) {
     const double x = 311.0 + 0.1 * i;  // next to the ticks at 304.7 and 320
-    const cv::Mat frame = render_at(scene, x, 50 + static_cast<std::uint64_t>(i));
+    const cv::Mat frame = maker.at(x, 50 + static_cast<std::uint64_t>(i));
     const PointerReading a = plain.process(frame);
     const PointerReading b = full.process(frame);
     if (a.ok()) {
@@ -291,9 +294,10 @@ TEST(PointerReadout, CameraShiftIsDetectedAndOptionallyCompensated) {
   const double x_display = scene.scale.zero_px + scene.scale.px_per_incr * u;
   PointerReading a;
   PointerReading b;
+  testing::FrameMaker frames(scene);
   for (int i = 0; i < 40; ++i) {
     const double shift = i < 20 ? 0.0 : 2.3;
-    const cv::Mat frame = render_at(scene, x_display, 200 + static_cast<std::uint64_t>(i), shift);
+    const cv::Mat frame = frames.at(x_display, 200 + static_cast<std::uint64_t>(i), shift);
     a = flagging.process(frame);
     b = compensating.process(frame);
     ASSERT_TRUE(a.ok() && b.ok()) << i;

@@ -108,9 +108,8 @@ long allocations_during(Work&& work) {
 
 std::vector<cv::Mat> sweep(const sim::SceneParams& scene, int count) {
   std::vector<cv::Mat> frames;
-  for (int i = 0; i < count; ++i) {
-    frames.push_back(testing::render_at(scene, 300.0 + 0.3 * i, static_cast<std::uint64_t>(i) + 1));
-  }
+  testing::FrameMaker maker(scene);
+  for (int i = 0; i < count; ++i) frames.push_back(maker.at(300.0 + 0.3 * i, static_cast<std::uint64_t>(i) + 1));
   return frames;
 }
 

@@ -18,19 +18,32 @@ inline sim::SceneParams scene_preset(const char* name) {
   return scene;
 }
 
-/// One frame with the pointer at `x_px` (still, no exposure smear).
+/// Renders frames of one scene with the pointer exactly where a test wants it (still,
+/// no exposure smear). Keeps its renderer: building one costs milliseconds.
+class FrameMaker {
+ public:
+  explicit FrameMaker(const sim::SceneParams& scene) : renderer_(scene) {}
+
+  [[nodiscard]] cv::Mat at(double x_px, std::uint64_t seed = 1, double display_shift_px = 0.0, double gain = 1.0) {
+    sim::FrameExposure exposure;
+    exposure.pointer_x_px[0] = x_px + display_shift_px;
+    exposure.sample_count = 1;
+    exposure.display_shift_px = display_shift_px;
+    exposure.illumination_gain = gain;
+    exposure.noise_seed = seed;
+    cv::Mat image;
+    renderer_.render(exposure, image);
+    return image;
+  }
+
+ private:
+  sim::DisplayRenderer renderer_;
+};
+
+/// One frame (a renderer of its own; use FrameMaker for many).
 inline cv::Mat render_at(const sim::SceneParams& scene, double x_px, std::uint64_t seed = 1,
                          double display_shift_px = 0.0, double gain = 1.0) {
-  sim::DisplayRenderer renderer(scene);
-  sim::FrameExposure exposure;
-  exposure.pointer_x_px[0] = x_px + display_shift_px;
-  exposure.sample_count = 1;
-  exposure.display_shift_px = display_shift_px;
-  exposure.illumination_gain = gain;
-  exposure.noise_seed = seed;
-  cv::Mat image;
-  renderer.render(exposure, image);
-  return image;
+  return FrameMaker(scene).at(x_px, seed, display_shift_px, gain);
 }
 
 inline ReadoutConfig config_for(const sim::SceneParams& scene) {
