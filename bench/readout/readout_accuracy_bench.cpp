@@ -304,7 +304,9 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   std::printf("readout accuracy on simulated frames (issue 3): %d frames per scene, every %d-th frame at 25 fps\n",
               options.frames, options.stride);
-  std::printf("gyrod: template of the pointer's width + pixel-integrated Gaussian LSQ fit, tick columns masked\n");
+  std::printf(
+      "gyrod: template of the pointer's width + pixel-integrated Gaussian LSQ fit on the learned background\n"
+      "       (tick-free rows or masked tick columns until it is learned)\n");
   std::printf("paper: 21x90 1-px line template (integer) + Gaussian fit in that 21-px window (NOTES.md 3.2)\n");
   const double ppi = gyrod::sim::SceneParams{}.scale.px_per_incr;
   for (const auto& scene : options.scenes) {
