@@ -6,6 +6,7 @@ target_sources(gyrod_core PRIVATE
   line_profile_model.cpp
   line_fit.cpp
   line_search.cpp
+  learned_background.cpp
   tick_comb.cpp
   camera_shift_monitor.cpp
   pointer_readout.cpp

@@ -13,9 +13,6 @@ constexpr double kFrameSaturatedFraction = 0.5;
 constexpr double kAmbiguousAmplitudeRatio = 0.6;
 // Learning rate of the pointer width from good fits.
 constexpr double kWidthLearningRate = 0.2;
-// A background column counts as known after this many views; its memory (updates).
-constexpr int kBackgroundMinViews = 8;
-constexpr int kBackgroundMemory = 64;
 // The camera moved this far since the background was learned: learn it again.
 constexpr double kBackgroundShiftTolerancePx = 0.1;
 // Pooled noise: memory in frames; a frame whose own residual variance exceeds the
@@ -65,81 +62,27 @@ void PointerReadout::reset() {
 }
 
 void PointerReadout::forget_background() {
-  std::fill(background_count_.begin(), background_count_.end(), static_cast<std::uint16_t>(0));
+  background_.forget();
   background_shift_px_ = std::isfinite(camera_shift().shift_px) ? camera_shift().shift_px : 0.0;
 }
 
 int PointerReadout::background_exclusion_px() const {
-  // The pointer's tails (5 sigma) and the JPEG blocks it shares (8 px) stay out.
+  // The pointer's tails: at 5 sigma the line is 4e-6 of its depth. (JPEG blocks it
+  // shares would call for 8 px more; the benchmark shows no gain from it.)
   return static_cast<int>(std::ceil(5.0 * sigma_px_)) + 2;
 }
 
-bool PointerReadout::background_ready(PixelRange window) const {
-  if (!config_.tuning.learn_background || config_.polarity != Polarity::dark) {
-    return false;
-  }
-  for (int x = window.begin; x < window.end; ++x) {
-    if (background_count_[static_cast<std::size_t>(x)] < kBackgroundMinViews) {
-      return false;
-    }
-  }
-  return true;
+bool PointerReadout::learning_background() const {
+  return config_.tuning.learn_background && config_.polarity == Polarity::dark;
 }
 
 void PointerReadout::learn_background(double pointer_px) {
-  if (!config_.tuning.learn_background || config_.polarity != Polarity::dark) {
+  if (!learning_background()) {
     return;
   }
-  const PixelRange columns = intersect(computed_, valid_);
-  const int exclusion = background_exclusion_px();
-  const auto centre = static_cast<int>(std::lround(pointer_px));
-  const auto& mean = profile_.mean();
-  const auto& clipped = profile_.clipped();
-  auto learnable = [&](int x) { return std::abs(x - centre) > exclusion && clipped[static_cast<std::size_t>(x)] == 0; };
-  // This frame's illumination relative to the background's (flicker): the ratio over
-  // columns seen before.
-  double frame_sum = 0.0;
-  double background_sum = 0.0;
-  bool any_known = false;
-  for (int x = columns.begin; x < columns.end; ++x) {
-    const auto i = static_cast<std::size_t>(x);
-    if (learnable(x) && background_count_[i] > 0) {
-      frame_sum += mean[i];
-      background_sum += background_[i];
-      any_known = true;
-    }
-  }
-  double gain = 1.0;
-  if (any_known) {
-    if (!(background_sum > 0.0) || !(frame_sum > 0.0)) {
-      return;
-    }
-    gain = frame_sum / background_sum;
-  } else if (std::any_of(background_count_.begin(), background_count_.end(), [](auto n) { return n > 0; })) {
-    return;  // no overlap with what was learned: cannot relate the illumination
-  }
-  // The scatter of known columns about the background is the profile's temporal noise.
-  double scatter_sum = 0.0;
-  int scatter_count = 0;
-  for (int x = columns.begin; x < columns.end; ++x) {
-    const auto i = static_cast<std::size_t>(x);
-    if (!learnable(x)) {
-      continue;
-    }
-    if (background_count_[i] >= kBackgroundMinViews) {
-      const double d = mean[i] - gain * background_[i];
-      scatter_sum += d * d;
-      ++scatter_count;
-    }
-    const int views = std::min<int>(background_count_[i] + 1, kBackgroundMemory);
-    const double value = mean[i] / gain;
-    background_[i] = background_count_[i] == 0 ? value : background_[i] + (value - background_[i]) / views;
-    background_count_[i] = static_cast<std::uint16_t>(std::min<int>(background_count_[i] + 1, 65535));
-  }
-  if (scatter_count >= 4) {
-    // The background itself carries 1/memory of that variance; the gain was fitted to
-    // the same columns (one degree of freedom).
-    const double variance = scatter_sum / std::max(1, scatter_count - 1) / (1.0 + 1.0 / kBackgroundMemory);
+  const double variance = background_.learn(profile_, intersect(computed_, valid_),
+                                            static_cast<int>(std::lround(pointer_px)), background_exclusion_px());
+  if (std::isfinite(variance)) {
     temporal_frames_ = std::min(temporal_frames_ + 1, kNoiseMemoryFrames);
     temporal_variance_ += (variance - temporal_variance_) / temporal_frames_;
   }
@@ -189,8 +132,7 @@ void PointerReadout::warm_up(int width, int height) {
   window_shape_.assign(static_cast<std::size_t>(kMaxFitColumns), 1.0);
   free_profile_.reserve(width);
   row_scratch_.assign(n, 0.0);
-  background_.assign(n, 0.0);
-  background_count_.assign(n, 0);
+  background_.reserve(width);
   comb_.configure(config_.scale.px_per_incr, width);
   if (config_.shift.enabled) {
     // Tick rows from the config, or else the pointer rows (used once they show ticks).
@@ -378,7 +320,7 @@ void PointerReadout::acquire(const cv::Mat& frame, PointerReading& out) {
 }
 
 FitGround PointerReadout::choose_ground(PixelRange window) const {
-  if (background_ready(window)) {
+  if (learning_background() && background_.ready(window)) {
     return FitGround::learned;
   }
   if (!masking_active_) {
@@ -397,18 +339,13 @@ double PointerReadout::prepare_window(const cv::Mat& frame, PixelRange window, F
   // Ticks are masked only when the ground is flat over rows that show them.
   const auto& mask = ground == FitGround::tick_masked ? use_ : base_use_;
   double clipped_pixels = 0.0;
-  double background_sum = 0.0;
   for (int x = window.begin; x < window.end; ++x) {
     const auto i = static_cast<std::size_t>(x);
     clipped_pixels += clipped[i];
     window_use_[static_cast<std::size_t>(x - window.begin)] = mask[i] != 0 && clipped[i] == 0 ? 1 : 0;
-    background_sum += background_[i];
   }
   if (ground == FitGround::learned) {
-    const double scale = window.size() / background_sum;
-    for (int x = window.begin; x < window.end; ++x) {
-      window_shape_[static_cast<std::size_t>(x - window.begin)] = background_[static_cast<std::size_t>(x)] * scale;
-    }
+    background_.shape(window, window_shape_);
   }
   return clipped_pixels / (static_cast<double>(window.size()) * profile.rows());
 }

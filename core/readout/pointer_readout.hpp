@@ -29,6 +29,7 @@
 
 #include "core/readout/camera_shift_monitor.hpp"
 #include "core/readout/column_profile.hpp"
+#include "core/readout/learned_background.hpp"
 #include "core/readout/line_fit.hpp"
 #include "core/readout/line_search.hpp"
 #include "core/readout/pointer_reading.hpp"
@@ -74,7 +75,7 @@ class PointerReadout {
   void run_shift_monitor(const cv::Mat& frame, PointerReading& out);
   void learn_background(double pointer_px);
   void forget_background();
-  [[nodiscard]] bool background_ready(PixelRange window) const;
+  [[nodiscard]] bool learning_background() const;
   [[nodiscard]] int background_exclusion_px() const;
   void update_noise(FitGround ground, const LineFitResult& fit);
   [[nodiscard]] double noise_variance_for(FitGround ground, double residual_variance) const;
@@ -103,10 +104,7 @@ class PointerReadout {
   double tick_offset_px_ = 0.0;  // ticks at tick_offset_px_ + m pitch
   double mask_shift_px_ = 0.0;   // camera shift when the mask was built
 
-  // Learned background: per column, the band's mean grey value without the pointer
-  // (relative to the first learning frame's illumination) and how often it was seen.
-  std::vector<double> background_;
-  std::vector<std::uint16_t> background_count_;
+  LearnedBackground background_;
   std::vector<double> window_shape_;
   double background_shift_px_ = 0.0;  // camera shift when learning started
 
