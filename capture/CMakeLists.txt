@@ -1,8 +1,41 @@
 # gyrod_capture: V4L2, the fake V4L2 device, recordings, decoding, the frame queue. -> core, sim
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # CRC-32 of recording records
+
 add_library(gyrod_capture STATIC
+  # the syscall seam and its two implementations
+  kernel_device_io.cpp
+  fake_v4l2_device.cpp
+  fake_controls.cpp
+  fault_plan.cpp
+  pacing.cpp
+  # talking V4L2
+  camera_config.cpp
+  camera_controls.cpp
+  v4l2_camera.cpp
+  mapped_buffers.cpp
+  sequence_tracker.cpp
+  payload_check.cpp
+  # the capture thread, the queue, decoding
+  capture.cpp
+  grey_decoder.cpp
+  mjpeg_encoder.cpp
+  turbojpeg_handle.cpp
+  pixel_format.cpp
+  log.cpp
+  open_capture.cpp
+  # frame sources for the fake device, recordings
+  image_sequence_reader.cpp
+  image_sequence_source.cpp
   image_sequence_writer.cpp
+  recording_format.cpp
+  recording_reader.cpp
+  recording_source.cpp
+  recording_writer.cpp
+  simulator_source.cpp
+  v4l2ctl_hdr_source.cpp
+  video_file_source.cpp
 )
 gyrod_target_defaults(gyrod_capture)
 target_link_libraries(gyrod_capture
-  PUBLIC gyrod_core gyrod_sim ext::opencv_core
-  PRIVATE ext::opencv_imgcodecs)
+  PUBLIC gyrod_core gyrod_sim ext::opencv_core ext::readerwriterqueue PkgConfig::TURBOJPEG Threads::Threads
+  PRIVATE ext::opencv_imgproc ext::opencv_imgcodecs ext::opencv_videoio PkgConfig::ZLIB)

@@ -1,0 +1,194 @@
+#pragma once
+// The capture thread and its frame queue. The thread opens the device through the
+// syscall seam, negotiates the format, locks the controls, streams with mmap buffers,
+// checks every buffer (error flag, stray index, size, SOI/EOI), rebases sequence
+// numbers and hands buffer handles to the processing thread through a lock-free SPSC
+// queue; pixels are never copied. It survives unplugs (ENODEV, EIO, POLLERR/POLLHUP)
+// and stalls: it reports the state, reopens the same path with backoff, re-applies
+// format and controls and resumes.
+//
+// The processing thread calls pop(): it blocks with a timeout (never spins), decodes
+// the buffer to 8-bit grey (GREY as a view, YUYV luma, MJPEG luma) into buffers
+// allocated once, rejects and counts corrupt frames, and returns a Frame whose release
+// hands the buffer back to the driver.
+//
+// When processing falls behind, the policy is explicit: drop_newest re-queues the newest
+// frame at once (counted in queue_drops; the consumer sees a sequence gap, timestamps
+// stay honest) so the driver always keeps `reserve_buffers`; block lets buffers run out
+// (the right thing for a replay with `max` pacing, where the fake device then waits).
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/mat.hpp>
+#include <pthread.h>
+
+#include "capture/camera_config.hpp"
+#include "capture/capture_state.hpp"
+#include "capture/device_io.hpp"
+#include "capture/frame.hpp"
+#include "capture/frame_queue.hpp"
+#include "capture/grey_decoder.hpp"
+#include "capture/log.hpp"
+#include "capture/mapped_buffers.hpp"
+#include "capture/raw_buffer.hpp"
+#include "capture/sequence_tracker.hpp"
+#include "capture/unique_fd.hpp"
+#include "capture/v4l2_camera.hpp"
+
+namespace gyrod::capture {
+
+enum class OverflowPolicy { drop_newest, block };
+
+struct CaptureTuning {
+  double stall_timeout_s = 1.0;       ///< no frame this long while streaming: `stalled`
+  double stall_reopen_s = 5.0;        ///< no frame this long: close and reopen the device
+  double reopen_initial_s = 0.1;      ///< first retry after a loss, doubling ...
+  double reopen_max_s = 1.0;          ///< ... up to this: resumes within ~1 s of the device reappearing
+  std::uint32_t reserve_buffers = 2;  ///< drop_newest: buffers always left with the driver
+};
+
+struct CaptureSettings {
+  std::string source;       ///< as configured, for reports
+  std::string device_path;  ///< what is opened (and reopened) through the seam
+  CameraConfig camera;
+  CaptureTuning tuning;
+  OverflowPolicy overflow = OverflowPolicy::drop_newest;
+  LogSink log;
+  StateCallback on_state;
+};
+
+/// What was opened and granted; valid once the first session started.
+struct CaptureInfo {
+  std::string source;
+  std::string backend;
+  CameraIdentity camera;
+  GrantedFormat granted;
+  ControlReport controls;
+  std::uint32_t buffers = 0;
+  bool driver_timestamps = true;  ///< false: the driver's timestamps are not MONOTONIC; dequeue time used
+  bool valid = false;
+};
+
+/// Camera, format and controls as JSON: the header of a native recording, or status.
+[[nodiscard]] nlohmann::json to_json(const CaptureInfo& info);
+
+enum class PopResult { frame, timeout, ended };
+
+class Capture {
+ public:
+  /// Starts the capture thread. `io` is the kernel or a fake device; it is owned.
+  Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings);
+  Capture(const Capture&) = delete;
+  Capture& operator=(const Capture&) = delete;
+  /// stop(). Frames still held then point into unmapped memory: release them first.
+  ~Capture();
+
+  /// Stops the thread and closes the device; idempotent.
+  void stop();
+
+  /// Processing thread only. Releases `frame` (if valid), then waits up to `timeout`
+  /// for the next good frame. `ended` once a replay has delivered its last frame.
+  PopResult pop(Frame& frame, std::chrono::milliseconds timeout);
+
+  // Any thread.
+  [[nodiscard]] CaptureState state() const { return state_.load(); }
+  [[nodiscard]] CaptureCounters counters() const;
+  [[nodiscard]] CaptureInfo info() const;
+  /// CPU time the capture thread has used (CLOCK_THREAD_CPUTIME_ID of that thread).
+  [[nodiscard]] double thread_cpu_s() const;
+  /// The backend, e.g. to reach a FakeV4l2Device in tests.
+  [[nodiscard]] DeviceIo& device() { return *io_; }
+
+ private:
+  friend class Frame;
+  using Clock = std::chrono::steady_clock;
+
+  struct Ticket {
+    enum class Kind : std::uint8_t { frame, wake, end };
+    Kind kind = Kind::frame;
+    std::uint64_t generation = 0;
+    std::uint32_t index = 0;
+    RawBuffer raw;
+  };
+  struct Return {
+    std::uint64_t generation = 0;
+    std::uint32_t index = 0;
+  };
+
+  // Capture thread.
+  void run();
+  void open_session(bool reopen);
+  void lose_session(const std::string& reason);
+  void dequeue_all(short revents);
+  void handle_buffer(const v4l2_buffer& buffer);
+  void requeue(std::uint32_t index);
+  void drain_returns();
+  void end_of_stream();
+  void set_state(CaptureState state, const std::string& reason);
+  void log_summary(bool force);
+
+  // Processing thread.
+  void release(Frame& frame);
+
+  std::unique_ptr<DeviceIo> io_;
+  CaptureSettings settings_;
+  FrameQueue<Ticket> tickets_;
+  FrameQueue<Return> returns_;
+  UniqueFd wake_;  // eventfd: a returned buffer or stop() wakes the capture thread
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<CaptureState> state_{CaptureState::opening};
+
+  // Counters: each written by one thread.
+  std::atomic<std::int64_t> delivered_{0};
+  std::atomic<std::int64_t> gaps_{0};
+  std::atomic<std::int64_t> errors_{0};
+  std::atomic<std::int64_t> corrupt_capture_{0};
+  std::atomic<std::int64_t> corrupt_decode_{0};
+  std::atomic<std::int64_t> queue_drops_{0};
+  std::atomic<std::int64_t> stray_{0};
+  std::atomic<std::int64_t> stalls_{0};
+  std::atomic<std::int64_t> losses_{0};
+  std::atomic<std::int64_t> reopens_{0};
+
+  mutable std::mutex info_mutex_;
+  CaptureInfo info_;
+
+  // Capture thread only.
+  std::unique_ptr<V4l2Camera> camera_;
+  std::vector<std::unique_ptr<MappedBuffers>> retired_;
+  std::vector<bool> in_driver_;
+  int in_driver_count_ = 0;
+  FrameFormat format_;
+  std::uint64_t generation_ = 0;
+  SequenceTracker tracker_;
+  bool last_clock_driver_ = true;
+  bool timestamp_fallback_logged_ = false;
+  bool ended_ = false;
+  Clock::time_point last_frame_at_{};
+  Clock::time_point last_ticket_at_{};
+  Clock::time_point last_summary_at_{};
+  std::int64_t summarised_corrupt_ = 0;
+  std::int64_t summarised_errors_ = 0;
+  std::int64_t summarised_drops_ = 0;
+  std::int64_t summarised_gaps_ = 0;
+  int stray_logged_ = 0;
+  int anomalies_logged_ = 0;
+
+  // Processing thread only.
+  GreyDecoder decoder_;
+  std::vector<cv::Mat> slots_;
+  std::vector<bool> slot_busy_;
+  bool consumer_ended_ = false;
+
+  std::thread thread_;  // last: started once everything above exists
+};
+
+}  // namespace gyrod::capture

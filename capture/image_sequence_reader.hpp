@@ -1,0 +1,39 @@
+#pragma once
+// Reads an image-sequence directory (docs/image-sequence.md): frames.csv strictly
+// (header "file,t", increasing times), frames as 8-bit grey on demand.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+namespace gyrod::capture::image_sequence {
+
+struct Entry {
+  std::string file;           ///< relative to the directory, as in frames.csv
+  double t_s = 0.0;           ///< as in frames.csv
+  std::int64_t sequence = 0;  ///< the number in the file name if every name is one (gyrosim), else the row index
+};
+
+class Reader {
+ public:
+  /// Parses DIR/frames.csv. Throws InputError naming the file, line and problem.
+  explicit Reader(std::filesystem::path directory);
+
+  [[nodiscard]] const std::filesystem::path& directory() const { return directory_; }
+  [[nodiscard]] const std::vector<Entry>& entries() const { return entries_; }
+  /// True if sequence numbers come from the file names (so lost frames show as gaps).
+  [[nodiscard]] bool numbered_by_file_name() const { return numbered_by_file_name_; }
+
+  /// Reads entry `index` as 8-bit grey (colour is converted); false if it cannot be read.
+  bool read(std::size_t index, cv::Mat& grey) const;
+
+ private:
+  std::filesystem::path directory_;
+  std::vector<Entry> entries_;
+  bool numbered_by_file_name_ = false;
+};
+
+}  // namespace gyrod::capture::image_sequence
