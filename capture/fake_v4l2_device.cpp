@@ -531,7 +531,7 @@ int FakeV4l2Device::querybuf(v4l2_buffer& buf) const {
 }
 
 int FakeV4l2Device::qbuf(int fd, v4l2_buffer& buf) {
-  if (owner_ != fd) return EBUSY;
+  if (owner_ >= 0 && owner_ != fd) return EBUSY;  // vb2_queue_is_busy
   if (buf.type != kCaptureType || buf.memory != V4L2_MEMORY_MMAP || buf.index >= buffers_.size()) return EINVAL;
   if (queue_error_) return EIO;
   auto& b = buffers_[buf.index];
@@ -545,7 +545,7 @@ int FakeV4l2Device::qbuf(int fd, v4l2_buffer& buf) {
 }
 
 int FakeV4l2Device::dqbuf(int fd, OpenFile& file, v4l2_buffer& buf, std::unique_lock<std::mutex>& lock) {
-  if (owner_ != fd) return EBUSY;
+  if (owner_ >= 0 && owner_ != fd) return EBUSY;  // vb2_queue_is_busy
   if (buf.type != kCaptureType || buf.memory != V4L2_MEMORY_MMAP) return EINVAL;
   while (true) {
     if (!alive(file)) return ENODEV;
@@ -574,7 +574,7 @@ int FakeV4l2Device::dqbuf(int fd, OpenFile& file, v4l2_buffer& buf, std::unique_
 }
 
 int FakeV4l2Device::streamon(int fd, const std::uint32_t& type) {
-  if (owner_ != fd) return EBUSY;
+  if (owner_ >= 0 && owner_ != fd) return EBUSY;  // vb2_queue_is_busy
   if (type != kCaptureType) return EINVAL;
   if (buffers_.empty()) return EINVAL;
   if (streaming_) return 0;

@@ -1,1 +1,14 @@
 # tests for gyrod_capture
+add_library(gyrod_capture_test_support STATIC capture_test_support.cpp)
+gyrod_target_defaults(gyrod_capture_test_support)
+target_link_libraries(gyrod_capture_test_support PUBLIC gyrod_capture GTest::gtest)
+
+gyrod_add_gtest(capture_fake_device_test
+  SOURCES fake_v4l2_device_test.cpp
+  LIBS gyrod_capture_test_support
+  LABELS threads)
+
+gyrod_add_gtest(capture_test
+  SOURCES capture_test.cpp
+  LIBS gyrod_capture_test_support
+  LABELS threads)
