@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
@@ -10,7 +11,13 @@
 namespace gyrod::capture {
 
 VideoFileSource::VideoFileSource(const std::filesystem::path& path) : path_(path) {
-  if (!video_.open(path.string(), cv::CAP_ANY) || !video_.read(image_) || image_.empty()) {
+  // OpenCV logs every backend it tries to stderr; a file that is no video is our
+  // InputError, not a screenful of GStreamer messages.
+  const auto previous = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  const bool opened = video_.open(path.string(), cv::CAP_FFMPEG) || video_.open(path.string(), cv::CAP_ANY);
+  const bool first = opened && video_.read(image_) && !image_.empty();
+  cv::utils::logging::setLogLevel(previous);
+  if (!first) {
     throw InputError(path.string() +
                      " is not a video OpenCV can read (nor a gyrod recording or an image-sequence directory)");
   }

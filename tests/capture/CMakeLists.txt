@@ -12,3 +12,12 @@ gyrod_add_gtest(capture_test
   SOURCES capture_test.cpp
   LIBS gyrod_capture_test_support
   LABELS threads)
+
+gyrod_add_gtest(capture_parts_test
+  SOURCES capture_parts_test.cpp grey_decoder_test.cpp fake_controls_test.cpp
+  LIBS gyrod_capture_test_support)
+
+gyrod_add_gtest(capture_recording_test
+  SOURCES recording_test.cpp image_sequence_replay_test.cpp
+  LIBS gyrod_capture_test_support ext::opencv_imgcodecs ext::opencv_imgproc ext::opencv_videoio
+  LABELS threads)

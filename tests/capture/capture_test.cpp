@@ -486,6 +486,17 @@ TEST(Capture, TheSimulatorRunsLiveThroughTheFakeDevice) {
   CaptureOptions options;
   options.simulation.timing.duration_s = 2.0;
   options.simulation.timing.drop_probability = 0.1;
+  auto& scene = options.simulation.scene;  // a small display keeps this quick under sanitizers
+  scene.width_px = 320;
+  scene.height_px = 240;
+  scene.scale.zero_px = 160.0;
+  scene.digit_top_px = 30;
+  scene.digit_height_px = 20;
+  scene.long_tick_top_px = 60;
+  scene.short_tick_top_px = 75;
+  scene.tick_bottom_px = 100;
+  scene.pointer_top_px = 120;
+  scene.pointer_bottom_px = 180;
   options.pacing = Pacing::as_fast_as_possible();
   auto capture = open_capture("sim", options);
   sim::MeasurementSimulator truth(options.simulation);
@@ -498,7 +509,7 @@ TEST(Capture, TheSimulatorRunsLiveThroughTheFakeDevice) {
     ASSERT_TRUE(t.has_value());
     EXPECT_EQ(f.sequence(), t->sequence);
     EXPECT_EQ(f.raw().timestamp_us, std::llround(t->t_s * 1e6));
-    if (n++ % 10 == 0) {
+    if (n++ % 8 == 0) {
       truth.render(*t, expected);
       EXPECT_EQ(cv::norm(f.grey(), expected, cv::NORM_INF), 0.0);
     }
