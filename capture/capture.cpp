@@ -255,10 +255,10 @@ void Capture::drain_returns() {
 
 void Capture::end_of_stream() {
   ended_ = true;
+  set_state(CaptureState::ended, "the source has no more frames");  // before the consumer can see the end
   Ticket end;
   end.kind = Ticket::Kind::end;
   while (!stop_requested_.load() && !tickets_.push(end, std::chrono::milliseconds(100))) drain_returns();
-  set_state(CaptureState::ended, "the source has no more frames");
 }
 
 void Capture::handle_buffer(const v4l2_buffer& buffer) {
@@ -403,6 +403,11 @@ void Capture::run() {
   std::string last_error;
   last_ticket_at_ = last_summary_at_ = Clock::now();
   while (!stop_requested_.load()) {
+    // Ask the processing thread for a wake-up on release only while the driver is short
+    // of buffers; otherwise returns are collected at the next frame. Flag first, then
+    // look at the queue (the processing thread pushes, then looks at the flag).
+    want_returns_.store(!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers));
+    std::atomic_thread_fence(std::memory_order_seq_cst);
     drain_returns();
     auto now = Clock::now();
     if (!camera_ && !ended_ && !failed && now >= next_attempt && retired_.size() < kMaxRetiredSets) {
@@ -491,8 +496,11 @@ void Capture::release(Frame& frame) {
   frame.slot_ = -1;
   frame.grey_.release();
   returns_.try_push({frame.generation_, frame.index_});  // sized for every buffer that can be out
-  const std::uint64_t one = 1;
-  [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
+  std::atomic_thread_fence(std::memory_order_seq_cst);
+  if (want_returns_.load()) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
+  }
 }
 
 PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {

@@ -144,6 +144,7 @@ class Capture {
   FrameQueue<Return> returns_;
   UniqueFd wake_;  // eventfd: a returned buffer or stop() wakes the capture thread
   std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> want_returns_{true};  // the driver is short of buffers: wake the capture thread on release
   std::atomic<CaptureState> state_{CaptureState::opening};
 
   // Counters: each written by one thread.

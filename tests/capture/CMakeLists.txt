@@ -18,6 +18,18 @@ gyrod_add_gtest(capture_parts_test
   LIBS gyrod_capture_test_support)
 
 gyrod_add_gtest(capture_recording_test
-  SOURCES recording_test.cpp image_sequence_replay_test.cpp
+  SOURCES recording_test.cpp image_sequence_replay_test.cpp tsan_suppressions.cpp
   LIBS gyrod_capture_test_support ext::opencv_imgcodecs ext::opencv_imgproc ext::opencv_videoio
   LABELS threads)
+
+gyrod_add_gtest(capture_stress_test
+  SOURCES stress_test.cpp
+  LIBS gyrod_capture_test_support
+  LABELS threads)
+
+# The real backend on real hardware: opt-in by nature, skipped (77) without /dev/video*.
+add_executable(capture_v4l2_hardware_test v4l2_hardware_test.cpp)
+gyrod_target_defaults(capture_v4l2_hardware_test)
+target_link_libraries(capture_v4l2_hardware_test PRIVATE gyrod_capture GTest::gtest)
+add_test(NAME capture.v4l2_hardware COMMAND capture_v4l2_hardware_test)
+set_tests_properties(capture.v4l2_hardware PROPERTIES SKIP_RETURN_CODE 77 LABELS "hardware")

@@ -1,0 +1,70 @@
+// MJPEG 640x480 to 8-bit grey (issue 6 target: <= 0.5 ms median), timed per frame on
+// UVC-style MJPEG (YCbCr 4:2:2, no Huffman tables) of the simulator's hard scene, with
+// the decoder the processing thread uses. A full colour decode is shown for comparison.
+//   bench_capture_mjpeg_decode [frames]   (default 3000)
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include <turbojpeg.h>
+
+#include "bench_support.hpp"
+#include "capture/grey_decoder.hpp"
+#include "capture/mjpeg_encoder.hpp"
+#include "capture/turbojpeg_handle.hpp"
+
+int main(int argc, char** argv) {
+  using namespace gyrod::capture;
+  using Clock = std::chrono::steady_clock;
+  const int count = argc > 1 ? std::atoi(argv[1]) : 3000;
+  if (count < 10) {
+    std::fprintf(stderr, "usage: bench_capture_mjpeg_decode [frames >= 10, default 3000]\n");
+    return 2;
+  }
+  const auto images = bench::simulator_frames(16);
+  for (const int quality : {80, 95}) {
+    MjpegEncoder encoder(quality, false);
+    std::vector<std::vector<std::uint8_t>> jpegs;
+    std::size_t bytes = 0;
+    for (const auto& image : images) {
+      const auto j = encoder.encode(image.data, image.cols, static_cast<int>(image.step[0]), image.rows);
+      jpegs.emplace_back(j.begin(), j.end());
+      bytes += j.size();
+    }
+    const FrameFormat format = packed_format(PixelFormat::mjpeg, 640, 480);
+    GreyDecoder decoder;
+    cv::Mat scratch;
+    cv::Mat out;
+    std::vector<double> grey_ms;
+    for (int i = 0; i < count; ++i) {
+      const auto& jpeg = jpegs[static_cast<std::size_t>(i) % jpegs.size()];
+      const auto t0 = Clock::now();
+      const auto status = decoder.decode(format, jpeg, scratch, out);
+      grey_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      if (status != DecodeStatus::ok) {
+        std::fprintf(stderr, "decode failed: %s\n", decoder.last_jpeg_error().c_str());
+        return 1;
+      }
+    }
+    // For comparison: the same frames decoded to BGR, as a generic decoder would.
+    auto tj = make_jpeg_decompressor();
+    std::vector<std::uint8_t> bgr(640 * 480 * 3);
+    std::vector<double> colour_ms;
+    for (int i = 0; i < count / 4; ++i) {
+      const auto& jpeg = jpegs[static_cast<std::size_t>(i) % jpegs.size()];
+      const auto t0 = Clock::now();
+      tjDecompress2(tj.get(), jpeg.data(), static_cast<unsigned long>(jpeg.size()), bgr.data(), 640, 0, 480, TJPF_BGR,
+                    0);
+      colour_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    const double median = bench::quantile(grey_ms, 0.5);
+    const double p99 = bench::quantile(grey_ms, 0.99);
+    std::printf(
+        "MJPEG 640x480 q%d (%.0f kB/frame) -> grey: median %.3f ms, p99 %.3f ms over %d frames  "
+        "target <= 0.5 ms median   (full colour decode: median %.3f ms)\n",
+        quality, static_cast<double>(bytes) / jpegs.size() / 1024.0, median, p99, count,
+        bench::quantile(colour_ms, 0.5));
+  }
+  return 0;
+}
