@@ -49,6 +49,15 @@ class FakeDeviceTest : public ::testing::Test {
     b.memory = V4L2_MEMORY_MMAP;
     return b;
   }
+  // REQBUFS, then QBUF of every buffer; returns the count granted.
+  std::uint32_t queue_all(std::uint32_t count) {
+    const std::uint32_t n = reqbufs(count);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      auto b = buffer(i);
+      EXPECT_EQ(ioctl(VIDIOC_QBUF, &b), 0) << std::strerror(errno);
+    }
+    return n;
+  }
   int streamon() {
     std::uint32_t type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     return ioctl(VIDIOC_STREAMON, &type);
@@ -252,11 +261,7 @@ TEST_F(FakeDeviceTest, NonBlockingDequeueSaysEagainAndPollWaits) {
   config.pacing = Pacing::realtime();
   device_ = std::make_unique<FakeV4l2Device>(std::make_unique<PatternSource>(100, 64, 48, 10.0), config);
   fd_ = device_->open("/dev/video0", O_RDWR | O_NONBLOCK);
-  const std::uint32_t n = reqbufs(2);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    auto b = buffer(i);
-    ASSERT_EQ(ioctl(VIDIOC_QBUF, &b), 0);
-  }
+  ASSERT_EQ(queue_all(2), 2U);
   pollfd p{fd_, POLLIN, 0};
   EXPECT_EQ(device_->poll(&p, 1, 0), 1);  // streaming off: POLLERR at once
   EXPECT_NE(p.revents & POLLERR, 0);
@@ -277,11 +282,7 @@ TEST_F(FakeDeviceTest, NonBlockingDequeueSaysEagainAndPollWaits) {
 
 TEST_F(FakeDeviceTest, TheEndOfTheSourceIsALastBufferThenEpipe) {
   make(3);
-  const std::uint32_t n = reqbufs(4);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    auto b = buffer(i);
-    ASSERT_EQ(ioctl(VIDIOC_QBUF, &b), 0);
-  }
+  ASSERT_EQ(queue_all(4), 4U);
   ASSERT_EQ(streamon(), 0);
   for (int k = 0; k < 3; ++k) {
     v4l2_buffer b{};
@@ -339,11 +340,7 @@ TEST_F(FakeDeviceTest, QueueErrorFaultGivesPollerrAndEio) {
   FakeDeviceConfig config;
   config.faults = parse_fault_plan("eio@3");
   make(100, config);
-  const std::uint32_t n = reqbufs(4);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    auto b = buffer(i);
-    ASSERT_EQ(ioctl(VIDIOC_QBUF, &b), 0);
-  }
+  const std::uint32_t n = queue_all(4);
   ASSERT_EQ(streamon(), 0);
   int error = 0;
   for (int k = 0; k < 10 && error == 0; ++k) {
@@ -369,11 +366,7 @@ TEST_F(FakeDeviceTest, PerFrameFaultsChangeExactlyTheirFrames) {
   config.faults = parse_fault_plan("error@2,gap@4:3,tiny@8,empty@9,stray@11");
   config.sequence_base = 1000;
   make(14, config);
-  const std::uint32_t n = reqbufs(4);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    auto b = buffer(i);
-    ASSERT_EQ(ioctl(VIDIOC_QBUF, &b), 0);
-  }
+  const std::uint32_t n = queue_all(4);
   ASSERT_EQ(streamon(), 0);
   std::vector<std::uint32_t> sequences;
   bool saw_stray = false;
@@ -401,11 +394,7 @@ TEST_F(FakeDeviceTest, RealtimePacingDropsFramesWhenNoBufferIsQueued) {
   config.pacing = Pacing::realtime();
   device_ = std::make_unique<FakeV4l2Device>(std::make_unique<PatternSource>(30, 64, 48, 200.0), config);
   fd_ = device_->open("/dev/video0", O_RDWR | O_NONBLOCK);
-  const std::uint32_t n = reqbufs(2);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    auto b = buffer(i);
-    ASSERT_EQ(ioctl(VIDIOC_QBUF, &b), 0);
-  }
+  ASSERT_EQ(queue_all(2), 2U);
   ASSERT_EQ(streamon(), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // 20 frames due, 2 buffers
   std::vector<std::uint32_t> sequences;
@@ -427,11 +416,7 @@ TEST_F(FakeDeviceTest, NonMonotonicTimestampsAndClockTimestampsAreOptions) {
   config.monotonic_timestamps = false;
   config.timestamps = FakeTimestamps::clock;
   make(5, config);
-  const std::uint32_t n = reqbufs(2);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    auto b = buffer(i);
-    ASSERT_EQ(ioctl(VIDIOC_QBUF, &b), 0);
-  }
+  ASSERT_EQ(queue_all(2), 2U);
   timespec before{};
   clock_gettime(CLOCK_MONOTONIC, &before);
   ASSERT_EQ(streamon(), 0);
