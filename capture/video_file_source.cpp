@@ -14,7 +14,8 @@ VideoFileSource::VideoFileSource(const std::filesystem::path& path) : path_(path
   // OpenCV logs every backend it tries to stderr; a file that is no video is our
   // InputError, not a screenful of GStreamer messages.
   const auto previous = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  const bool opened = video_.open(path.string(), cv::CAP_FFMPEG) || video_.open(path.string(), cv::CAP_ANY);
+  // Only file backends: CAP_ANY would also probe camera SDKs (slowly, leaking in libusb).
+  const bool opened = video_.open(path.string(), cv::CAP_FFMPEG) || video_.open(path.string(), cv::CAP_OPENCV_MJPEG);
   const bool first = opened && video_.read(image_) && !image_.empty();
   cv::utils::logging::setLogLevel(previous);
   if (!first) {
