@@ -7,6 +7,7 @@
 #include <sys/eventfd.h>
 #include <time.h>
 
+#include "capture/monotonic_clock.hpp"
 #include "capture/payload_check.hpp"
 #include "core/error.hpp"
 
@@ -19,12 +20,6 @@ constexpr std::size_t kMaxRetiredSets = 2;
 constexpr auto kWakeInterval = std::chrono::milliseconds(500);  // idle consumer wake-ups
 constexpr auto kPopSlice = std::chrono::milliseconds(200);      // see FrameQueue's clock caveat
 constexpr auto kSummaryInterval = std::chrono::seconds(10);
-
-std::int64_t monotonic_now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
-}
 
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));

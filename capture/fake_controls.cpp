@@ -4,6 +4,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "capture/fixed_string.hpp"
+
 namespace gyrod::capture {
 
 namespace {
@@ -38,12 +40,6 @@ FakeControl slave(FakeControl c, std::uint32_t master, std::int32_t manual) {
   c.master_id = master;
   c.master_manual = manual;
   return c;
-}
-
-template <typename Char, std::size_t N>
-void copy_name(Char (&to)[N], const std::string& from) {
-  std::memset(to, 0, N);
-  std::memcpy(to, from.data(), std::min(from.size(), N - 1));
 }
 
 }  // namespace
@@ -126,7 +122,7 @@ int FakeControls::query_ext(v4l2_query_ext_ctrl& q) const {
   std::memset(&q, 0, sizeof q);
   q.id = c->id;
   q.type = c->type;
-  copy_name(q.name, c->name);
+  copy_fixed_string(q.name, c->name);
   q.minimum = c->minimum;
   q.maximum = c->maximum;
   q.step = static_cast<std::uint64_t>(c->step);
@@ -161,7 +157,7 @@ int FakeControls::query_menu(v4l2_querymenu& q) const {
   if (index < c->minimum || index > c->maximum || c->menu[q.index].empty()) return EINVAL;
   // v4l2_querymenu is packed: copy through a plain array.
   char name[sizeof q.name];
-  copy_name(name, c->menu[q.index]);
+  copy_fixed_string(name, c->menu[q.index]);
   std::memcpy(&q.name, name, sizeof name);
   return 0;
 }

@@ -12,6 +12,8 @@
 #include <sys/eventfd.h>
 #include <sys/mman.h>
 
+#include "capture/fixed_string.hpp"
+#include "capture/monotonic_clock.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -21,18 +23,6 @@ namespace {
 constexpr std::uint32_t kCaptureType = V4L2_BUF_TYPE_VIDEO_CAPTURE;
 constexpr std::uint32_t kPageBytes = 4096;
 constexpr std::uint32_t kStrayIndexOffset = 7;
-
-template <std::size_t N>
-void copy_string(std::uint8_t (&to)[N], const std::string& from) {
-  std::memset(to, 0, N);
-  std::memcpy(to, from.data(), std::min(from.size(), N - 1));
-}
-
-template <std::size_t N>
-void copy_string(char (&to)[N], const std::string& from) {
-  std::memset(to, 0, N);
-  std::memcpy(to, from.data(), std::min(from.size(), N - 1));
-}
 
 const char* description(PixelFormat f) {
   switch (f) {
@@ -44,12 +34,6 @@ const char* description(PixelFormat f) {
       return "Motion-JPEG";
   }
   return "?";
-}
-
-std::int64_t monotonic_now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
 
 void drain(int event_fd) {
@@ -352,9 +336,9 @@ int FakeV4l2Device::do_ioctl(int fd, OpenFile& file, unsigned long request, void
 
 int FakeV4l2Device::querycap(v4l2_capability& cap) const {
   std::memset(&cap, 0, sizeof cap);
-  copy_string(cap.driver, config_.driver);
-  copy_string(cap.card, config_.card);
-  copy_string(cap.bus_info, config_.bus_info);
+  copy_fixed_string(cap.driver, config_.driver);
+  copy_fixed_string(cap.card, config_.card);
+  copy_fixed_string(cap.bus_info, config_.bus_info);
   cap.version = KERNEL_VERSION(6, 1, 0);
   cap.device_caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING | V4L2_CAP_EXT_PIX_FORMAT;
   cap.capabilities = cap.device_caps | V4L2_CAP_DEVICE_CAPS;
@@ -370,7 +354,7 @@ int FakeV4l2Device::enum_fmt(v4l2_fmtdesc& desc) const {
   const PixelFormat f = offered_[index];
   desc.pixelformat = f == native_.pixel_format ? native_.fourcc : static_cast<std::uint32_t>(f);
   desc.flags = f == PixelFormat::mjpeg ? V4L2_FMT_FLAG_COMPRESSED : 0;
-  copy_string(desc.description, description(f));
+  copy_fixed_string(desc.description, description(f));
   return 0;
 }
 
