@@ -399,10 +399,14 @@ void Capture::run() {
   last_ticket_at_ = last_summary_at_ = Clock::now();
   while (!stop_requested_.load()) {
     // Ask the processing thread for a wake-up on release only while the driver is short
-    // of buffers; otherwise returns are collected at the next frame. Flag first, then
-    // look at the queue (the processing thread pushes, then looks at the flag).
-    want_returns_.store(!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers));
-    std::atomic_thread_fence(std::memory_order_seq_cst);
+    // of buffers; otherwise returns are collected at the next frame. The flag is set
+    // before the queue is looked at, and a release pushes before it looks at the flag:
+    // both are read-modify-writes of one word, so no return is missed.
+    if (!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers)) {
+      return_signal_.fetch_or(1U, std::memory_order_acq_rel);
+    } else {
+      return_signal_.fetch_and(~1U, std::memory_order_acq_rel);
+    }
     drain_returns();
     auto now = Clock::now();
     if (!camera_ && !ended_ && !failed && now >= next_attempt && retired_.size() < kMaxRetiredSets) {
@@ -491,8 +495,7 @@ void Capture::release(Frame& frame) {
   frame.slot_ = -1;
   frame.grey_.release();
   returns_.try_push({frame.generation_, frame.index_});  // sized for every buffer that can be out
-  std::atomic_thread_fence(std::memory_order_seq_cst);
-  if (want_returns_.load()) {
+  if ((return_signal_.fetch_add(2U, std::memory_order_acq_rel) & 1U) != 0) {
     const std::uint64_t one = 1;
     [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
   }

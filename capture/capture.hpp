@@ -144,7 +144,9 @@ class Capture {
   FrameQueue<Return> returns_;
   UniqueFd wake_;  // eventfd: a returned buffer or stop() wakes the capture thread
   std::atomic<bool> stop_requested_{false};
-  std::atomic<bool> want_returns_{true};  // the driver is short of buffers: wake the capture thread on release
+  // Bit 0: the driver is short of buffers, so a release must wake the capture thread.
+  // Releases add 2. One word for both, so the read-modify-writes order them.
+  std::atomic<std::uint32_t> return_signal_{1};
   std::atomic<CaptureState> state_{CaptureState::opening};
 
   // Counters: each written by one thread.
