@@ -310,8 +310,9 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
     requeue(index);
     return;
   }
-  if (settings_.overflow == OverflowPolicy::drop_newest &&
-      buffers.outstanding() + static_cast<int>(settings_.tuning.reserve_buffers) >= static_cast<int>(buffers.size())) {
+  const int count = static_cast<int>(buffers.size());
+  const int reserve = std::min(static_cast<int>(settings_.tuning.reserve_buffers), count - 1);  // lend at least one
+  if (settings_.overflow == OverflowPolicy::drop_newest && buffers.outstanding() + reserve >= count) {
     ++queue_drops_;  // processing is behind: keep the driver supplied, keep the timestamps honest
     requeue(index);
     return;

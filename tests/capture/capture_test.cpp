@@ -279,6 +279,22 @@ TEST(Capture, ASlowConsumerGetsDropsCountedAndHonestTimestamps) {
   EXPECT_LE(c.delivered + c.lost, 60);
 }
 
+TEST(Capture, ADriverGrantingOnlyTwoBuffersStillDeliversUnderTheDropPolicy) {
+  Rig s;
+  s.frames = 30;
+  s.fps = 200.0;
+  s.device.pacing = Pacing::realtime();
+  s.device.max_buffers = 2;
+  s.settings.overflow = OverflowPolicy::drop_newest;
+  s.settings.camera.buffer_count = 3;
+  LogCollector log;
+  auto fc = start(s, &log);
+  const auto sequences = collect(*fc.capture);
+  EXPECT_GT(sequences.size(), 10U);
+  EXPECT_EQ(fc.capture->info().buffers, 2U);
+  EXPECT_TRUE(log.contains("asked for 3 buffers, the driver granted 2")) << log.dump();
+}
+
 TEST(Capture, BlockPolicyWithMaxPacingNeverDropsWhateverTheConsumerDoes) {
   Rig s;
   s.frames = 150;
