@@ -1,5 +1,4 @@
 # The test suite: GoogleTest binaries registered with ctest, one folder per area.
-include(GoogleTest)
 
 # gyrod_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
 # LABELS "threads" marks tests that exercise threads: scripts/run-tests also runs
@@ -12,10 +11,11 @@ function(gyrod_add_gtest name)
   if("threads" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY GYROD_THREADED_TESTS ${name})
   endif()
-  gtest_discover_tests(${name}
-    DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${ARG_LABELS};${name}"
-    TEST_PREFIX "${name}.")
+  # One ctest test per binary, not per test case: every process start loads OpenCV's
+  # ~250 shared libraries (~0.3 s), which per test case would dominate the suite.
+  # A failing binary prints GoogleTest's per-case report (--output-on-failure).
+  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 # Where tests find the build's own tools and the source tree's test data.
