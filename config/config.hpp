@@ -1,0 +1,186 @@
+#pragma once
+// gyrod's configuration as plain structs: one struct per TOML section of the config file
+// (config/gyrod.toml is the commented example; docs/config.md the reference). Every
+// field's initialiser is the default a key takes when the file leaves it out. Optional
+// keys without a default (priors, the site latitude, LED lines) are std::optional.
+// The loader (config/config_loader.hpp) fills these and validates every value; the
+// daemon maps them onto the readout, fitter and capture configurations.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gyrod::config {
+
+/// What a measurement measures (NOTES.md, "Who uses it and how").
+enum class MeasurementKind { tape_zero, gyro, tracking };
+
+/// How fast a replay or the simulator delivers frames.
+struct Pacing {
+  enum class Mode { realtime, max, factor };
+  Mode mode = Mode::realtime;
+  double factor = 1.0;  ///< speed-up over real time when mode == factor
+
+  bool operator==(const Pacing&) const = default;
+};
+
+struct SourceConfig {
+  enum class Kind { sim, v4l2, replay };
+  Kind kind = Kind::sim;
+  std::string path;  ///< the V4L2 device (v4l2) or the recording (replay); empty for sim
+  Pacing speed;      ///< pacing of replay sources
+
+  bool operator==(const SourceConfig&) const = default;
+};
+
+struct SimConfig {
+  std::string preset = "gyro";  ///< "gyro" | "tape-zero" (sim/scene_params.hpp)
+  std::string scene = "clean";  ///< "clean" | "hard"
+  std::uint64_t seed = 1;
+  /// 10x real time: the Table 2 gyro period (~453 s) passes in ~45 s, so a newcomer
+  /// sees the mean converge within a minute.
+  Pacing speed{Pacing::Mode::factor, 10.0};
+  double duration_s = 900.0;  ///< simulated measurement length (seconds of simulated time)
+  double fps = 25.0;
+
+  bool operator==(const SimConfig&) const = default;
+};
+
+/// x_px = zero_px + sign * px_per_incr * u_incr (NOTES.md, section 3.1).
+struct ScaleConfig {
+  double zero_px = 320.0;
+  double px_per_incr = 15.625;
+  int sign = +1;
+
+  bool operator==(const ScaleConfig&) const = default;
+};
+
+struct PointerConfig {
+  enum class Polarity { dark, bright };
+  std::array<int, 2> rows{240, 330};  ///< half-open image-row range [y0, y1) holding the pointer
+  Polarity polarity = Polarity::dark;
+  // Optional readout tuning (issue 3).
+  int tracking_half_width_px = 40;  ///< half width of the search window around the predicted position
+  double min_contrast_dn = 10.0;    ///< a pointer shallower than this is "no pointer"
+  bool mask_ticks = true;           ///< exclude the scale's tick columns from the profile fit
+
+  bool operator==(const PointerConfig&) const = default;
+};
+
+/// A Gaussian prior value ± sigma.
+struct Prior {
+  double value = 0.0;
+  double sigma = 0.0;
+
+  bool operator==(const Prior&) const = default;
+};
+
+/// Model options and priors of one measurement kind.
+struct FitKindConfig {
+  bool drift = false;                  ///< fit an offset drift d*t
+  bool overtone = false;               ///< fit the fast overtone A2 e^{lam2 t} cos(w2 t + phi2)
+  std::optional<Prior> omega_rad_s;    ///< prior on the main angular frequency
+  std::optional<Prior> damping_per_s;  ///< prior on lam (negative for a decaying oscillation)
+
+  bool operator==(const FitKindConfig&) const = default;
+};
+
+struct FitConfig {
+  double target_sigma_incr = 0.001;  ///< sigma of the mean at which a measurement is "converged"
+  bool robust = true;                ///< robust loss against bumps and misreads
+  FitKindConfig gyro{false, true, std::nullopt, std::nullopt};
+  FitKindConfig tape_zero{true, false, std::nullopt, std::nullopt};
+  FitKindConfig tracking{false, true, std::nullopt, std::nullopt};
+
+  [[nodiscard]] const FitKindConfig& of(MeasurementKind kind) const;
+  bool operator==(const FitConfig&) const = default;
+};
+
+struct SocketConfig {
+  enum class Overflow { drop, disconnect };
+  std::string path = "/run/gyrod/gyrod.sock";
+  unsigned mode = 0660;  ///< permission bits of the socket file
+  std::string group;     ///< group owning the socket; empty: the daemon's own group
+  int max_clients = 64;
+  std::size_t client_buffer_bytes = 65536;  ///< per-client output buffer
+  std::size_t max_line_bytes = 4096;        ///< longest request line a client may send
+  Overflow overflow = Overflow::drop;       ///< what happens to a client whose buffer is full
+  double stall_timeout_s = 30.0;            ///< a client that takes nothing for this long is dropped
+
+  bool operator==(const SocketConfig&) const = default;
+};
+
+struct LedConfig {
+  std::string chip;  ///< gpiochip name or path ("gpiochip0", "/dev/gpiochip0"); empty: no LEDs
+  bool active_low = false;
+  std::optional<unsigned> heartbeat;  ///< line offsets on the chip; absent: LED not fitted
+  std::optional<unsigned> pointer;
+  std::optional<unsigned> converged;
+  std::optional<unsigned> fault;
+
+  bool operator==(const LedConfig&) const = default;
+};
+
+struct JournalConfig {
+  std::string directory = "/var/lib/gyrod";  ///< systemd's StateDirectory=gyrod
+  double fsync_interval_s = 1.0;             ///< at most this long between fdatasync calls
+
+  bool operator==(const JournalConfig&) const = default;
+};
+
+struct CameraConfig {
+  std::string format = "MJPG";  ///< V4L2 fourcc: "GREY" | "YUYV" | "MJPG"
+  int width_px = 640;
+  int height_px = 480;
+  double fps = 25.0;
+  std::optional<double> exposure_ms;  ///< manual exposure; absent: leave the driver's value
+  std::optional<int> gain;            ///< manual gain in driver units; absent: leave it
+  int power_line_hz = 50;             ///< 0 (off), 50 or 60: anti-flicker filter
+  /// Automatic controls to switch off (each ruins a measurement in its own way).
+  std::vector<std::string> lock{"auto_exposure", "exposure_priority", "auto_gain", "auto_white_balance", "autofocus"};
+
+  bool operator==(const CameraConfig&) const = default;
+};
+
+struct MeasurementConfig {
+  /// Start a measurement with the first frame. Absent: yes for sim and replay sources,
+  /// no for a camera (the surveyor starts it with `gyroctl start`).
+  std::optional<bool> autostart;
+  MeasurementKind kind = MeasurementKind::gyro;  ///< kind of an automatically started measurement
+
+  [[nodiscard]] bool autostart_for(SourceConfig::Kind source) const;
+  bool operator==(const MeasurementConfig&) const = default;
+};
+
+struct SiteConfig {
+  std::optional<double> latitude_deg;  ///< for the export to `gyroctl north`
+  double reading_sigma_gon = 0.001;    ///< sigma of a total-station reading (alpha_s, z) not given one
+
+  bool operator==(const SiteConfig&) const = default;
+};
+
+struct Config {
+  SourceConfig source;
+  SimConfig sim;
+  ScaleConfig scale;
+  PointerConfig pointer;
+  FitConfig fit;
+  SocketConfig socket;
+  LedConfig leds;
+  JournalConfig journal;
+  CameraConfig camera;
+  MeasurementConfig measurement;
+  SiteConfig site;
+
+  bool operator==(const Config&) const = default;
+};
+
+// Names as they appear in the config file and on the socket.
+[[nodiscard]] const char* to_string(MeasurementKind kind);
+[[nodiscard]] std::optional<MeasurementKind> measurement_kind_from(std::string_view name);
+[[nodiscard]] const char* to_string(SourceConfig::Kind kind);
+[[nodiscard]] std::string to_string(const Pacing& pacing);
+
+}  // namespace gyrod::config

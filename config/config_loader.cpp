@@ -1,0 +1,359 @@
+#include "config/config_loader.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "config/source_uri.hpp"
+#include "config/toml_section.hpp"
+#include "core/error.hpp"
+
+namespace gyrod::config {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A speed is "realtime", "max" or a number.
+void read_pacing(TomlSection& section, std::string_view key, Pacing& out) {
+  const toml::node* n = section.node(key);
+  if (n == nullptr) return;
+  try {
+    if (const auto* s = n->as_string()) {
+      out = parse_pacing(s->get());
+    } else if (n->is_number()) {
+      out = pacing_factor(n->value<double>().value_or(0.0));
+    } else {
+      section.problem(key,
+                      describe_value(*n) + " is not a speed; expected \"realtime\", \"max\" or a number such as 10");
+    }
+  } catch (const InputError& e) {
+    section.problem(key, e.what());
+  }
+}
+
+void read_source(TomlSection s, Config& c) {
+  std::string uri = to_uri(c.source);
+  s.string("uri", uri, "e.g. \"sim\", \"v4l2:/dev/video0\", \"replay:/var/lib/gyrod/rec.gyrec\"",
+           [](const std::string& text) -> std::optional<std::string> {
+             try {
+               (void)parse_source_uri(text);
+               return std::nullopt;
+             } catch (const InputError& e) {
+               return e.what();
+             }
+           });
+  const Pacing speed = c.source.speed;
+  c.source = parse_source_uri(uri);
+  c.source.speed = speed;
+  read_pacing(s, "speed", c.source.speed);
+  s.finish();
+}
+
+void read_sim(TomlSection s, Config& c) {
+  if (auto i = s.choice("preset", {"gyro", "tape-zero"})) c.sim.preset = *i == 0 ? "gyro" : "tape-zero";
+  if (auto i = s.choice("scene", {"clean", "hard"})) c.sim.scene = *i == 0 ? "clean" : "hard";
+  auto seed = static_cast<std::int64_t>(c.sim.seed);
+  s.integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "random seed of the simulation");
+  c.sim.seed = static_cast<std::uint64_t>(seed);
+  read_pacing(s, "speed", c.sim.speed);
+  s.number("duration_s", c.sim.duration_s, {0.0, 86400.0, true}, "seconds of simulated time");
+  s.number("fps", c.sim.fps, {0.0, 1000.0, true}, "simulated frames per second");
+  s.finish();
+}
+
+void read_scale(TomlSection s, Config& c) {
+  s.number("zero_px", c.scale.zero_px, {-1e6, 1e6}, "image column of scale zero, px");
+  s.number("px_per_incr", c.scale.px_per_incr, {0.0, 1e4, true}, "pixels per scale increment, e.g. 15.625");
+  std::int64_t sign = c.scale.sign;
+  s.integer("sign", sign, -1, 1, "+1 if the scale numbers grow to the right in the image, -1 if to the left");
+  if (sign == 0) {
+    s.problem("sign", "0 is not a direction; write 1 or -1");
+  } else {
+    c.scale.sign = static_cast<int>(sign);
+  }
+  s.finish();
+}
+
+void read_pointer(TomlSection s, Config& c) {
+  if (const toml::node* n = s.node("rows")) {
+    const auto* array = n->as_array();
+    const auto* first = array != nullptr && array->size() == 2 ? array->get_as<std::int64_t>(0) : nullptr;
+    const auto* second = array != nullptr && array->size() == 2 ? array->get_as<std::int64_t>(1) : nullptr;
+    if (first == nullptr || second == nullptr) {
+      s.problem("rows", describe_value(*n) + " is not a row range; expected two integers [y0, y1], e.g. [240, 330]");
+    } else {
+      const std::int64_t y0 = first->get();
+      const std::int64_t y1 = second->get();
+      if (y0 < 0 || y1 <= y0 || y1 > 100000) {
+        s.problem("rows", describe_value(*n) + ": expected 0 <= y0 < y1 (image rows [y0, y1) crossing the pointer)");
+      } else {
+        c.pointer.rows = {static_cast<int>(y0), static_cast<int>(y1)};
+      }
+    }
+  }
+  if (auto i = s.choice("polarity", {"dark", "bright"})) {
+    c.pointer.polarity = *i == 0 ? PointerConfig::Polarity::dark : PointerConfig::Polarity::bright;
+  }
+  std::int64_t half_width = c.pointer.tracking_half_width_px;
+  s.integer("tracking_half_width_px", half_width, 4, 10000, "px either side of the predicted pointer column");
+  c.pointer.tracking_half_width_px = static_cast<int>(half_width);
+  s.number("min_contrast_dn", c.pointer.min_contrast_dn, {0.0, 65535.0, true}, "grey levels, DN");
+  s.boolean("mask_ticks", c.pointer.mask_ticks);
+  s.finish();
+}
+
+// A prior needs its value and its sigma together.
+void read_prior(TomlSection& s, std::string_view value_key, std::string_view sigma_key, const Range& range,
+                std::string_view unit, std::optional<Prior>& out) {
+  std::optional<double> value;
+  std::optional<double> sigma;
+  s.number(value_key, value, range, unit);
+  s.number(sigma_key, sigma, {0.0, kInf, true, true}, unit);
+  if (value && sigma) {
+    out = Prior{*value, *sigma};
+  } else if (value && !s.has(sigma_key)) {
+    s.problem(value_key, "a prior needs its sigma too; add " + s.dotted(sigma_key));
+  } else if (sigma && !s.has(value_key)) {
+    s.problem(sigma_key, "a prior needs its value too; add " + s.dotted(value_key));
+  }
+}
+
+void read_fit_kind(TomlSection s, FitKindConfig& k) {
+  s.boolean("drift", k.drift);
+  s.boolean("overtone", k.overtone);
+  read_prior(s, "omega_rad_s", "omega_sigma_rad_s", {0.0, 100.0, true}, "rad/s", k.omega_rad_s);
+  read_prior(s, "damping_per_s", "damping_sigma_per_s", {-1.0, 1.0}, "1/s, negative for a decaying oscillation",
+             k.damping_per_s);
+  s.finish();
+}
+
+void read_fit(TomlSection s, Config& c) {
+  s.number("target_sigma_incr", c.fit.target_sigma_incr, {0.0, 10.0, true}, "incr");
+  s.boolean("robust", c.fit.robust);
+  read_fit_kind(s.section("gyro"), c.fit.gyro);
+  read_fit_kind(s.section("tape_zero"), c.fit.tape_zero);
+  read_fit_kind(s.section("tracking"), c.fit.tracking);
+  s.finish();
+}
+
+bool valid_group_name(const std::string& name) {
+  if (name.empty() || name.size() > 32 || name[0] == '-') return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
+           ch == '.';
+  });
+}
+
+std::optional<std::string> absolute_path(const std::string& path) {
+  if (path.empty() || path[0] != '/') return "not an absolute path; write it from the root, e.g. /var/lib/gyrod";
+  return std::nullopt;
+}
+
+void read_socket(TomlSection s, Config& c) {
+  s.string("path", c.socket.path, "e.g. \"/run/gyrod/gyrod.sock\"", [](const std::string& path) {
+    if (auto complaint = absolute_path(path)) return complaint;
+    if (path.size() >= 108) return std::optional<std::string>("too long for a Unix socket (at most 107 bytes)");
+    return std::optional<std::string>();
+  });
+  std::int64_t mode = c.socket.mode;
+  s.integer("mode", mode, 0, 0777, "permission bits, write them in octal: 0o660");
+  if ((mode & 0002) != 0) {
+    s.problem("mode", "lets every local user control gyrod; use 0o660 and a group");
+  } else {
+    c.socket.mode = static_cast<unsigned>(mode);
+  }
+  s.string("group", c.socket.group, "a group name such as \"gyrod\", or \"\" for the daemon's own group",
+           [](const std::string& name) -> std::optional<std::string> {
+             if (name.empty() || valid_group_name(name)) return std::nullopt;
+             return "not a group name";
+           });
+  std::int64_t max_clients = c.socket.max_clients;
+  s.integer("max_clients", max_clients, 1, 1024, "clients connected at once");
+  c.socket.max_clients = static_cast<int>(max_clients);
+  auto buffer = static_cast<std::int64_t>(c.socket.client_buffer_bytes);
+  s.integer("client_buffer_bytes", buffer, 4096, 64 << 20, "bytes of output queued per client");
+  c.socket.client_buffer_bytes = static_cast<std::size_t>(buffer);
+  auto line = static_cast<std::int64_t>(c.socket.max_line_bytes);
+  s.integer("max_line_bytes", line, 256, 1 << 20, "longest request line, bytes");
+  c.socket.max_line_bytes = static_cast<std::size_t>(line);
+  if (auto i = s.choice("overflow", {"drop", "disconnect"})) {
+    c.socket.overflow = *i == 0 ? SocketConfig::Overflow::drop : SocketConfig::Overflow::disconnect;
+  }
+  s.number("stall_timeout_s", c.socket.stall_timeout_s, {0.0, 86400.0, true}, "seconds");
+  s.finish();
+}
+
+void read_led_line(TomlSection& s, std::string_view key, std::optional<unsigned>& out) {
+  std::int64_t offset = -1;
+  s.integer(key, offset, 0, 1023, "line offset on the gpiochip (gpioinfo lists them)");
+  if (offset >= 0) out = static_cast<unsigned>(offset);
+}
+
+void read_leds(TomlSection s, Config& c) {
+  s.string("chip", c.leds.chip, "e.g. \"gpiochip0\" or \"/dev/gpiochip0\"; \"\" for no LEDs");
+  s.boolean("active_low", c.leds.active_low);
+  read_led_line(s, "heartbeat", c.leds.heartbeat);
+  read_led_line(s, "pointer", c.leds.pointer);
+  read_led_line(s, "converged", c.leds.converged);
+  read_led_line(s, "fault", c.leds.fault);
+  const std::pair<std::string_view, std::optional<unsigned>> lines[] = {{"heartbeat", c.leds.heartbeat},
+                                                                        {"pointer", c.leds.pointer},
+                                                                        {"converged", c.leds.converged},
+                                                                        {"fault", c.leds.fault}};
+  for (std::size_t i = 0; i < std::size(lines); ++i) {
+    if (!lines[i].second) continue;
+    if (c.leds.chip.empty()) {
+      s.problem(lines[i].first, "an LED line needs a chip; set leds.chip, e.g. \"gpiochip0\"");
+      break;
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (lines[j].second == lines[i].second) {
+        s.problem(lines[i].first, "line " + std::to_string(*lines[i].second) + " is already leds." +
+                                      std::string(lines[j].first) + "; give each LED its own line");
+      }
+    }
+  }
+  s.finish();
+}
+
+void read_journal(TomlSection s, Config& c) {
+  s.string("directory", c.journal.directory, "the state directory, e.g. \"/var/lib/gyrod\"", absolute_path);
+  s.number("fsync_interval_s", c.journal.fsync_interval_s, {0.0, 1.0, true}, "seconds; at most 1");
+  s.finish();
+}
+
+void read_camera(TomlSection s, Config& c) {
+  if (auto i = s.choice("format", {"GREY", "YUYV", "MJPG"})) {
+    static constexpr const char* kFormats[] = {"GREY", "YUYV", "MJPG"};
+    c.camera.format = kFormats[*i];
+  }
+  std::int64_t width = c.camera.width_px;
+  std::int64_t height = c.camera.height_px;
+  s.integer("width_px", width, 16, 8192, "px");
+  s.integer("height_px", height, 16, 8192, "px");
+  c.camera.width_px = static_cast<int>(width);
+  c.camera.height_px = static_cast<int>(height);
+  s.number("fps", c.camera.fps, {0.0, 1000.0, true}, "frames per second");
+  s.number("exposure_ms", c.camera.exposure_ms, {0.0, 10000.0, true}, "ms; keep it well below 1000/fps");
+  std::int64_t gain = c.camera.gain.value_or(-1);
+  s.integer("gain", gain, 0, 1 << 20, "driver units (v4l2-ctl -l shows the range)");
+  if (gain >= 0) c.camera.gain = static_cast<int>(gain);
+  std::int64_t power_line = c.camera.power_line_hz;
+  s.integer("power_line_hz", power_line, 0, 60, "0 (off), 50 or 60");
+  if (power_line != 0 && power_line != 50 && power_line != 60) {
+    s.problem("power_line_hz", std::to_string(power_line) + " is not a mains frequency; write 0, 50 or 60");
+  } else {
+    c.camera.power_line_hz = static_cast<int>(power_line);
+  }
+  if (const toml::node* n = s.node("lock")) {
+    static constexpr std::string_view kLockable[] = {"auto_exposure", "exposure_priority", "auto_gain",
+                                                     "auto_white_balance", "autofocus"};
+    const auto* array = n->as_array();
+    std::vector<std::string> lock;
+    bool ok = array != nullptr;
+    if (array != nullptr) {
+      for (const auto& element : *array) {
+        const auto* name = element.as_string();
+        if (name == nullptr ||
+            std::find(std::begin(kLockable), std::end(kLockable), name->get()) == std::end(kLockable) ||
+            std::find(lock.begin(), lock.end(), name->get()) != lock.end()) {
+          ok = false;
+          break;
+        }
+        lock.push_back(name->get());
+      }
+    }
+    if (ok) {
+      c.camera.lock = std::move(lock);
+    } else {
+      s.problem("lock", describe_value(*n) +
+                            ": expected an array of distinct names from \"auto_exposure\", \"exposure_priority\", "
+                            "\"auto_gain\", \"auto_white_balance\", \"autofocus\"");
+    }
+  }
+  s.finish();
+}
+
+void read_measurement(TomlSection s, Config& c) {
+  s.boolean("autostart", c.measurement.autostart);
+  if (auto i = s.choice("kind", {"gyro", "tape-zero", "tracking"})) {
+    static constexpr MeasurementKind kKinds[] = {MeasurementKind::gyro, MeasurementKind::tape_zero,
+                                                 MeasurementKind::tracking};
+    c.measurement.kind = kKinds[*i];
+  }
+  s.finish();
+}
+
+void read_site(TomlSection s, Config& c) {
+  s.number("latitude_deg", c.site.latitude_deg, {-90.0, 90.0}, "degrees, north positive");
+  s.number("reading_sigma_gon", c.site.reading_sigma_gon, {0.0, 1.0, true}, "gon");
+  s.finish();
+}
+
+Config read_document(const toml::table* root, Diagnostics& diagnostics) {
+  Config c;
+  TomlSection top(root, "", diagnostics);
+  read_source(top.section("source"), c);
+  read_sim(top.section("sim"), c);
+  read_scale(top.section("scale"), c);
+  read_pointer(top.section("pointer"), c);
+  read_fit(top.section("fit"), c);
+  read_socket(top.section("socket"), c);
+  read_leds(top.section("leds"), c);
+  read_journal(top.section("journal"), c);
+  read_camera(top.section("camera"), c);
+  read_measurement(top.section("measurement"), c);
+  read_site(top.section("site"), c);
+  top.finish();
+  return c;
+}
+
+}  // namespace
+
+Config parse_config(std::string_view text, std::string_view source_name) {
+  Diagnostics diagnostics{std::string(source_name), {}, nullptr};
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    diagnostics.add(e.source(), "TOML syntax error: " + std::string(e.description()) +
+                                    "; fix the file at this position (https://toml.io explains the syntax)");
+    throw InputError(diagnostics.messages.front());
+  }
+  Config c = read_document(&root, diagnostics);
+  if (!diagnostics.messages.empty()) {
+    std::string all;
+    for (const auto& m : diagnostics.messages) all += (all.empty() ? "" : "\n") + m;
+    throw InputError(all);
+  }
+  return c;
+}
+
+Config load_config_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError("cannot read config file " + path.string() + "; check the path and its permissions");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_config(text.str(), path.string());
+}
+
+std::vector<std::string> known_keys() {
+  std::vector<std::string> keys;
+  Diagnostics diagnostics{"", {}, &keys};
+  (void)read_document(nullptr, diagnostics);
+  std::vector<std::string> leaves;
+  for (const auto& k : keys) {
+    // Keep the leaves: a section name is also the prefix of its keys.
+    const bool is_section = std::any_of(keys.begin(), keys.end(), [&k](const std::string& other) {
+      return other.size() > k.size() && other.compare(0, k.size(), k) == 0 && other[k.size()] == '.';
+    });
+    if (!is_section) leaves.push_back(k);
+  }
+  return leaves;
+}
+
+}  // namespace gyrod::config
