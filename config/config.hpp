@@ -92,7 +92,9 @@ struct FitConfig {
   bool robust = true;                ///< robust loss against bumps and misreads
   FitKindConfig gyro{false, true, std::nullopt, std::nullopt};
   FitKindConfig tape_zero{true, false, std::nullopt, std::nullopt};
-  FitKindConfig tracking{false, true, std::nullopt, std::nullopt};
+  /// Tracking keeps the scale zero on the pointer: the fast oscillation (w2K) is the
+  /// main term on the gyro scale, so no overtone.
+  FitKindConfig tracking{false, false, std::nullopt, std::nullopt};
 
   [[nodiscard]] const FitKindConfig& of(MeasurementKind kind) const;
   bool operator==(const FitConfig&) const = default;

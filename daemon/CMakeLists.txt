@@ -1,1 +1,19 @@
-# gyrod_daemon: (issue 7)
+# gyrod_daemon: pipeline seam, socket server, LEDs, journal, systemd glue (issue 7). -> all
+add_library(gyrod_daemon STATIC
+  daemon_stats.cpp
+  json_writer.cpp
+  log.cpp
+  measurement_set.cpp
+  output_buffer.cpp
+  record_serializer.cpp
+  record_reader.cpp
+  records.cpp
+  request.cpp
+  socket_listener.cpp
+  socket_server.cpp
+)
+gyrod_target_defaults(gyrod_daemon)
+target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gyrod_daemon
+  PUBLIC gyrod_config gyrod_core ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD)

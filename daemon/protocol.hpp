@@ -1,0 +1,14 @@
+#pragma once
+// The socket protocol's version (docs/protocol.md). proto_major changes when a client
+// written for the previous version could misread a record (a field changes meaning or
+// unit, a record disappears); proto_minor when records or fields are added.
+
+#include <string_view>
+
+namespace gyrod::daemon {
+
+inline constexpr int kProtoMajor = 1;
+inline constexpr int kProtoMinor = 0;
+inline constexpr std::string_view kRelease = GYROD_VERSION;
+
+}  // namespace gyrod::daemon

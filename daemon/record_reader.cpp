@@ -1,0 +1,104 @@
+#include "daemon/record_reader.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+
+namespace gyrod::daemon {
+
+namespace {
+
+using nlohmann::json;
+
+std::optional<double> number(const json& j, const char* name) {
+  const auto it = j.find(name);
+  if (it == j.end()) return std::nullopt;
+  if (!it->is_number()) throw InputError(std::string("record field \"") + name + "\" must be a number");
+  return it->get<double>();
+}
+
+std::int64_t integer(const json& j, const char* name) {
+  const auto it = j.find(name);
+  if (it == j.end()) return 0;
+  if (!it->is_number_integer()) throw InputError(std::string("record field \"") + name + "\" must be an integer");
+  return it->get<std::int64_t>();
+}
+
+std::string text(const json& j, const char* name) {
+  const auto it = j.find(name);
+  if (it == j.end()) return {};
+  if (!it->is_string()) throw InputError(std::string("record field \"") + name + "\" must be a string");
+  return it->get<std::string>();
+}
+
+std::optional<Reading> reading(const json& j, const char* name, const char* sigma_name) {
+  const auto value = number(j, name);
+  if (!value) return std::nullopt;
+  return Reading{*value, number(j, sigma_name)};
+}
+
+}  // namespace
+
+FitFields fit_fields_from_json(const json& j) {
+  FitFields f;
+  f.mean_incr = number(j, "mean");
+  f.mean_sigma_incr = number(j, "mean_sigma");
+  f.omega_rad_s = number(j, "omega");
+  f.omega_sigma_rad_s = number(j, "omega_sigma");
+  f.amplitude_incr = number(j, "amplitude");
+  f.amplitude_sigma_incr = number(j, "amplitude_sigma");
+  f.damping_per_s = number(j, "damping");
+  f.damping_sigma_per_s = number(j, "damping_sigma");
+  f.drift_incr_per_s = number(j, "drift");
+  f.omega2_rad_s = number(j, "omega2");
+  f.omega2_sigma_rad_s = number(j, "omega2_sigma");
+  f.residual_rms_incr = number(j, "residual_rms");
+  f.time_to_target_s = number(j, "time_to_target");
+  const std::string state = text(j, "state");
+  if (!state.empty()) {
+    const auto s = fit_state_from(state);
+    if (!s) throw InputError("record field \"state\": unknown state \"" + state + "\"");
+    f.state = *s;
+  }
+  return f;
+}
+
+MeasurementMetadata metadata_from_json(const json& j) {
+  MeasurementMetadata m;
+  m.alpha_s_gon = reading(j, "alpha_s", "alpha_s_sigma");
+  m.z_gon = reading(j, "z", "z_sigma");
+  m.w1k_rad_s = reading(j, "w1k", "w1k_sigma");
+  if (j.contains("note")) m.note = text(j, "note");
+  return m;
+}
+
+MeasurementInfo info_from_json(const json& j) {
+  MeasurementInfo info;
+  info.id = MeasurementId(text(j, "id"));
+  const std::string kind = text(j, "kind");
+  const auto k = config::measurement_kind_from(kind);
+  if (!k) throw InputError("record field \"kind\": unknown kind \"" + kind + "\"");
+  info.kind = *k;
+  info.started_utc = text(j, "started");
+  info.metadata = metadata_from_json(j);
+  return info;
+}
+
+SummaryRecord summary_from_json(const json& j) {
+  SummaryRecord s;
+  s.info = info_from_json(j);
+  s.ended_utc = text(j, "ended");
+  const std::string end = text(j, "end");
+  if (!end.empty()) {
+    const auto r = end_reason_from(end);
+    if (!r) throw InputError("record field \"end\": unknown reason \"" + end + "\"");
+    s.end = *r;
+  }
+  s.t_s = number(j, "t");
+  s.frames = integer(j, "frames");
+  s.frames_lost = integer(j, "frames_lost");
+  s.fit = fit_fields_from_json(j);
+  return s;
+}
+
+}  // namespace gyrod::daemon

@@ -1,0 +1,160 @@
+#include "daemon/record_serializer.hpp"
+
+#include "daemon/protocol.hpp"
+
+namespace gyrod::daemon {
+
+namespace {
+
+void write_reading(JsonWriter& w, std::string_view name, std::string_view sigma_name, const std::optional<Reading>& r) {
+  if (!r) return;
+  w.field(name, r->value);
+  w.field(sigma_name, r->sigma);
+}
+
+}  // namespace
+
+void write_fit_members(JsonWriter& w, const FitFields& fit) {
+  w.field("mean", fit.mean_incr);
+  w.field("mean_sigma", fit.mean_sigma_incr);
+  w.field("omega", fit.omega_rad_s);
+  w.field("omega_sigma", fit.omega_sigma_rad_s);
+  w.field("amplitude", fit.amplitude_incr);
+  w.field("amplitude_sigma", fit.amplitude_sigma_incr);
+  w.field("damping", fit.damping_per_s);
+  w.field("damping_sigma", fit.damping_sigma_per_s);
+  w.field("drift", fit.drift_incr_per_s);
+  w.field("omega2", fit.omega2_rad_s);
+  w.field("omega2_sigma", fit.omega2_sigma_rad_s);
+  w.field("residual_rms", fit.residual_rms_incr);
+  w.field("time_to_target", fit.time_to_target_s);
+  w.field("state", to_string(fit.state));
+}
+
+void write_frame(JsonWriter& w, const FrameRecord& frame) {
+  w.begin_object();
+  w.field("class", "FRAME");
+  w.field("seq", frame.seq);
+  w.field("t", frame.t_s);
+  w.field("position", frame.position_incr);
+  w.field("position_px", frame.position_px);
+  if (!frame.reason.empty()) w.field("reason", frame.reason);
+  if (!frame.measurement.empty()) w.field("measurement", frame.measurement.view());
+  if (frame.frames_lost) w.field("frames_lost", *frame.frames_lost);
+  write_fit_members(w, frame.fit);
+  w.end_object();
+  w.end_line();
+}
+
+void write_info_members(JsonWriter& w, const MeasurementInfo& info) {
+  w.field("id", info.id.view());
+  w.field("kind", config::to_string(info.kind));
+  w.field("started", info.started_utc);
+  const auto& m = info.metadata;
+  write_reading(w, "alpha_s", "alpha_s_sigma", m.alpha_s_gon);
+  write_reading(w, "z", "z_sigma", m.z_gon);
+  write_reading(w, "w1k", "w1k_sigma", m.w1k_rad_s);
+  if (m.note) w.field("note", *m.note);
+}
+
+void write_summary_members(JsonWriter& w, const SummaryRecord& summary) {
+  write_info_members(w, summary.info);
+  w.field("ended", summary.ended_utc);
+  w.field("end", to_string(summary.end));
+  w.field("t", summary.t_s);
+  w.field("frames", summary.frames);
+  w.field("frames_lost", summary.frames_lost);
+  write_fit_members(w, summary.fit);
+}
+
+void write_summary(JsonWriter& w, const SummaryRecord& summary, std::string_view tag) {
+  w.begin_object();
+  w.field("class", "SUMMARY");
+  if (!tag.empty()) w.field("tag", tag);
+  write_summary_members(w, summary);
+  w.end_object();
+  w.end_line();
+}
+
+void write_measurement_event(JsonWriter& w, std::string_view event, const MeasurementInfo& info, std::string_view tag) {
+  w.begin_object();
+  w.field("class", "MEASUREMENT");
+  if (!tag.empty()) w.field("tag", tag);
+  w.field("event", event);
+  write_info_members(w, info);
+  w.end_object();
+  w.end_line();
+}
+
+void write_version(JsonWriter& w) {
+  w.begin_object();
+  w.field("class", "VERSION");
+  w.field("release", kRelease);
+  w.field("proto_major", kProtoMajor);
+  w.field("proto_minor", kProtoMinor);
+  w.end_object();
+  w.end_line();
+}
+
+void write_error(JsonWriter& w, std::string_view message, std::string_view tag) {
+  w.begin_object();
+  w.field("class", "ERROR");
+  w.field("message", message);
+  if (!tag.empty()) w.field("tag", tag);
+  w.end_object();
+  w.end_line();
+}
+
+void write_status(JsonWriter& w, const StatusRecord& status) {
+  w.begin_object();
+  w.field("class", "STATUS");
+  w.field("release", kRelease);
+  w.field("source", status.source);
+  w.field("source_state", status.source_state);
+  w.field("fps", status.fps);
+  w.field("frames", status.frames);
+  w.field("frames_lost", status.frames_lost);
+  w.field("dropped", status.dropped);
+  w.field("clients", status.clients);
+  w.field("uptime", status.uptime_s);
+  w.field("journal", status.journal_ok ? "ok" : "failing");
+  w.field("recovered", status.recovered);
+  if (status.measurement) {
+    w.field("measurement", status.measurement->id.view());
+    w.field("kind", config::to_string(status.measurement->kind));
+    w.field("started", status.measurement->started_utc);
+  }
+  if (status.latest) {
+    const FrameRecord& f = *status.latest;
+    w.field("seq", f.seq);
+    w.field("t", f.t_s);
+    w.field("position", f.position_incr);
+    w.field("position_px", f.position_px);
+    if (!f.reason.empty()) w.field("reason", f.reason);
+    write_fit_members(w, f.fit);
+  } else {
+    w.field("state", to_string(FitState::idle));
+  }
+  w.end_object();
+  w.end_line();
+}
+
+void write_watch(JsonWriter& w, bool enable, std::int64_t decimate, std::string_view tag) {
+  w.begin_object();
+  w.field("class", "WATCH");
+  w.field("enable", enable);
+  w.field("decimate", decimate);
+  if (!tag.empty()) w.field("tag", tag);
+  w.end_object();
+  w.end_line();
+}
+
+void write_dropped(JsonWriter& w, std::int64_t records) {
+  w.begin_object();
+  w.field("class", "DROPPED");
+  w.field("records", records);
+  w.end_object();
+  w.end_line();
+}
+
+}  // namespace gyrod::daemon

@@ -1,0 +1,203 @@
+#include "daemon/request.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace gyrod::daemon {
+
+namespace {
+
+using nlohmann::json;
+
+struct Bad {
+  std::string message;
+};
+
+void allow_only(const json& j, std::string_view cls, std::initializer_list<std::string_view> fields) {
+  for (const auto& [key, value] : j.items()) {
+    if (key == "class" || key == "tag") continue;
+    bool known = false;
+    for (const auto f : fields) known = known || key == f;
+    if (!known) {
+      std::string listed;
+      for (const auto f : fields) listed += (listed.empty() ? "" : ", ") + std::string(f);
+      throw Bad{std::string(cls) + ": unknown field \"" + key + "\"; " +
+                (listed.empty() ? std::string("it takes no fields") : "it takes " + listed)};
+    }
+  }
+}
+
+std::optional<double> number(const json& j, std::string_view cls, const char* name, double min, double max,
+                             std::string_view unit) {
+  if (!j.contains(name)) return std::nullopt;
+  const json& v = j.at(name);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < min || v.get<double>() > max) {
+    char range[64];
+    std::snprintf(range, sizeof range, "from %g to %g", min, max);
+    throw Bad{std::string(cls) + ": \"" + name + "\" must be a number " + range + " " + std::string(unit) + ", not " +
+              v.dump()};
+  }
+  return v.get<double>();
+}
+
+std::optional<Reading> reading(const json& j, std::string_view cls, const char* name, const char* sigma_name,
+                               double min, double max, std::string_view unit, bool sigma_required) {
+  const auto value = number(j, cls, name, min, max, unit);
+  const auto sigma = number(j, cls, sigma_name, 0.0, 1e6, unit);
+  if (sigma && *sigma <= 0.0) throw Bad{std::string(cls) + ": \"" + sigma_name + "\" must be > 0"};
+  if (sigma && !value) throw Bad{std::string(cls) + ": \"" + sigma_name + "\" needs \"" + name + "\""};
+  if (value && !sigma && sigma_required) {
+    throw Bad{std::string(cls) + ": \"" + name + "\" needs its sigma \"" + sigma_name + "\""};
+  }
+  if (!value) return std::nullopt;
+  return Reading{*value, sigma};
+}
+
+MeasurementMetadata metadata(const json& j, std::string_view cls) {
+  MeasurementMetadata m;
+  // Total-station readings in gon, [0, 400).
+  m.alpha_s_gon = reading(j, cls, "alpha_s", "alpha_s_sigma", 0.0, 400.0, "gon", false);
+  m.z_gon = reading(j, cls, "z", "z_sigma", 0.0, 400.0, "gon", false);
+  m.w1k_rad_s = reading(j, cls, "w1k", "w1k_sigma", 1e-9, 100.0, "rad/s", true);
+  for (const auto* r : {&m.alpha_s_gon, &m.z_gon}) {
+    if (*r && (*r)->value >= 400.0) throw Bad{std::string(cls) + ": a direction must be below 400 gon"};
+  }
+  if (j.contains("note")) {
+    const json& note = j.at("note");
+    if (!note.is_string() || note.get_ref<const std::string&>().size() > kMaxNoteBytes) {
+      throw Bad{std::string(cls) + ": \"note\" must be a string of at most " + std::to_string(kMaxNoteBytes) +
+                " bytes"};
+    }
+    m.note = note.get<std::string>();
+  }
+  return m;
+}
+
+const std::initializer_list<std::string_view> kMetadataFields = {"alpha_s", "alpha_s_sigma", "z",   "z_sigma",
+                                                                 "w1k",     "w1k_sigma",     "note"};
+
+void allow_metadata_and(const json& j, std::string_view cls, std::initializer_list<std::string_view> extra) {
+  std::vector<std::string_view> fields(kMetadataFields);
+  fields.insert(fields.end(), extra);
+  for (const auto& [key, value] : j.items()) {
+    if (key == "class" || key == "tag") continue;
+    if (std::find(fields.begin(), fields.end(), key) == fields.end()) {
+      std::string listed;
+      for (const auto f : fields) listed += (listed.empty() ? "" : ", ") + std::string(f);
+      throw Bad{std::string(cls) + ": unknown field \"" + key + "\"; it takes " + listed};
+    }
+  }
+}
+
+std::optional<std::string> id_field(const json& j, std::string_view cls, const char* name) {
+  if (!j.contains(name)) return std::nullopt;
+  const json& v = j.at(name);
+  if (!v.is_string() || v.get_ref<const std::string&>().empty() ||
+      v.get_ref<const std::string&>().size() > MeasurementId::kCapacity) {
+    throw Bad{std::string(cls) + ": \"" + name + "\" must be a result id (RESULTS lists them), not " + v.dump()};
+  }
+  return v.get<std::string>();
+}
+
+RequestBody body_of(const json& j, const std::string& cls) {
+  if (cls == "VERSION") {
+    allow_only(j, cls, {});
+    return VersionRequest{};
+  }
+  if (cls == "STATUS") {
+    allow_only(j, cls, {});
+    return StatusRequest{};
+  }
+  if (cls == "RESULTS") {
+    allow_only(j, cls, {"last", "id"});
+    ResultsRequest r;
+    if (j.contains("last")) {
+      const json& n = j.at("last");
+      if (!n.is_number_integer() || n.get<std::int64_t>() < 1) {
+        throw Bad{"RESULTS: \"last\" must be a positive integer, not " + n.dump()};
+      }
+      r.last = n.get<std::int64_t>();
+    }
+    r.id = id_field(j, cls, "id");
+    return r;
+  }
+  if (cls == "WATCH") {
+    allow_only(j, cls, {"enable", "decimate"});
+    WatchRequest w;
+    if (j.contains("enable")) {
+      if (!j.at("enable").is_boolean()) throw Bad{"WATCH: \"enable\" must be true or false"};
+      w.enable = j.at("enable").get<bool>();
+    }
+    if (j.contains("decimate")) {
+      const json& d = j.at("decimate");
+      if (!d.is_number_integer() || d.get<std::int64_t>() < 1 || d.get<std::int64_t>() > 100000) {
+        throw Bad{"WATCH: \"decimate\" must be an integer from 1 (every frame) to 100000, not " + d.dump()};
+      }
+      w.decimate = d.get<std::int64_t>();
+    }
+    return w;
+  }
+  if (cls == "START") {
+    allow_metadata_and(j, cls, {"kind"});
+    if (!j.contains("kind") || !j.at("kind").is_string() ||
+        !config::measurement_kind_from(j.at("kind").get_ref<const std::string&>())) {
+      throw Bad{"START: \"kind\" must be \"tape-zero\", \"gyro\" or \"tracking\""};
+    }
+    return StartRequest{*config::measurement_kind_from(j.at("kind").get_ref<const std::string&>()), metadata(j, cls)};
+  }
+  if (cls == "STOP") {
+    allow_metadata_and(j, cls, {});
+    return StopRequest{metadata(j, cls)};
+  }
+  if (cls == "ANNOTATE") {
+    allow_metadata_and(j, cls, {"id"});
+    auto id = id_field(j, cls, "id");
+    if (!id) throw Bad{"ANNOTATE: \"id\" is required (RESULTS lists the ids)"};
+    return AnnotateRequest{*id, metadata(j, cls)};
+  }
+  if (cls == "EXPORT") {
+    allow_only(j, cls, {"tape_zero", "gyro1", "gyro2", "tracking", "azimuth"});
+    ExportRequest e;
+    e.selection.tape_zero = id_field(j, cls, "tape_zero");
+    e.selection.gyro1 = id_field(j, cls, "gyro1");
+    e.selection.gyro2 = id_field(j, cls, "gyro2");
+    e.selection.tracking = id_field(j, cls, "tracking");
+    e.selection.azimuth = id_field(j, cls, "azimuth");
+    return e;
+  }
+  throw Bad{"unknown class \"" + cls +
+            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS and EXPORT"};
+}
+
+}  // namespace
+
+std::variant<Request, RequestError> parse_request(std::string_view line) {
+  const json j = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    return RequestError{"not a JSON object; send one object per line, e.g. {\"class\":\"STATUS\"}", ""};
+  }
+  if (!j.is_object())
+    return RequestError{"a request is a JSON object with a \"class\", e.g. {\"class\":\"STATUS\"}", ""};
+  std::string tag;
+  if (j.contains("tag")) {
+    if (!j.at("tag").is_string() || j.at("tag").get_ref<const std::string&>().size() > kMaxTagBytes) {
+      return RequestError{"\"tag\" must be a string of at most " + std::to_string(kMaxTagBytes) + " bytes", ""};
+    }
+    tag = j.at("tag").get<std::string>();
+  }
+  if (!j.contains("class") || !j.at("class").is_string()) {
+    return RequestError{"a request needs a \"class\" string, e.g. {\"class\":\"STATUS\"}", tag};
+  }
+  try {
+    return Request{tag, body_of(j, j.at("class").get<std::string>())};
+  } catch (const Bad& bad) {
+    return RequestError{bad.message, tag};
+  }
+}
+
+}  // namespace gyrod::daemon

@@ -1,0 +1,110 @@
+#pragma once
+// The socket server: one thread, one epoll loop, any number of clients (up to
+// socket.max_clients). It takes PublishEvents from the processing thread through a
+// lock-free handoff and fans each record out to the clients that want it; it turns
+// client requests into replies (VERSION, WATCH, STATUS, RESULTS, EXPORT) or into
+// Commands for the processing thread (START, STOP, ANNOTATE).
+//
+// A client never holds anything up: sockets are non-blocking; every client has a
+// bounded output buffer; a record that does not fit is dropped for that client and
+// counted (a DROPPED record tells it how many, once it reads again), or the client is
+// disconnected (socket.overflow = "disconnect"); a client that takes nothing for
+// socket.stall_timeout_s is disconnected. Request lines are limited to
+// socket.max_line_bytes; anything malformed gets an ERROR record. Peer credentials
+// (SO_PEERCRED) are logged at connect.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "config/config.hpp"
+#include "daemon/daemon_stats.hpp"
+#include "daemon/events.hpp"
+#include "daemon/handoff.hpp"
+#include "daemon/json_writer.hpp"
+#include "daemon/measurement_set.hpp"
+#include "daemon/socket_listener.hpp"
+#include "daemon/unique_fd.hpp"
+
+namespace gyrod::daemon {
+
+struct SocketServerSettings {
+  config::SocketConfig socket;
+  SiteInfo site;
+  std::string source;  ///< the source as STATUS names it
+};
+
+class SocketServer {
+ public:
+  /// Binds the socket (throws as SocketListener does). `results` and `running` seed the
+  /// server's view (from the journal); it follows the processing thread's events after.
+  SocketServer(SocketServerSettings settings, Handoff<PublishEvent>& events, Handoff<Command>& commands,
+               DaemonStats& stats, std::vector<SummaryRecord> results);
+  ~SocketServer();
+  SocketServer(const SocketServer&) = delete;
+  SocketServer& operator=(const SocketServer&) = delete;
+
+  /// The event loop; returns after request_stop(), once the remaining events are
+  /// delivered and clients had up to `flush_timeout` to take their output.
+  void run(std::chrono::milliseconds flush_timeout = std::chrono::milliseconds(1000));
+  /// From any thread.
+  void request_stop();
+
+  [[nodiscard]] const std::string& path() const { return listener_.path(); }
+
+ private:
+  struct Client;
+
+  void accept_clients();
+  void read_from(Client& c);
+  void handle_line(Client& c, std::string_view line);
+  void handle_events();
+  void handle(const FrameEvent& e);
+  void handle(const MeasurementStarted& e);
+  void handle(const MeasurementEnded& e);
+  void handle(const MeasurementAnnotated& e);
+  void handle(const DirectReply& e);
+  void reply_status(Client& c);
+  void reply_results(Client& c, const ResultsRequest& r, const std::string& tag);
+  void reply_export(Client& c, const ExportRequest& r, const std::string& tag);
+  void forward(Client& c, Command command);
+  void reply_error(Client& c, std::string_view message, std::string_view tag);
+
+  /// Queues a complete line for `c`, or drops it (counted) or marks `c` for disconnect.
+  bool deliver(Client& c, std::string_view line);
+  /// The line in writer_ to every watcher, and to `requester` with its tag (via `tagged`).
+  void broadcast_to_watchers(std::string_view line, ClientId requester, std::string_view tagged);
+  void flush(Client& c, std::chrono::steady_clock::time_point now);
+  void update_interest(Client& c);
+  void close_client(ClientId id, const char* reason);
+  void reap(std::chrono::steady_clock::time_point now);
+  [[nodiscard]] Client* find(ClientId id);
+
+  SocketServerSettings settings_;
+  Handoff<PublishEvent>& events_;
+  Handoff<Command>& commands_;
+  DaemonStats& stats_;
+  SocketListener listener_;
+  UniqueFd epoll_;
+  UniqueFd stop_fd_;
+  std::atomic<bool> stop_requested_{false};
+  bool more_events_ = false;
+
+  std::unordered_map<ClientId, std::unique_ptr<Client>> clients_;
+  ClientId next_id_ = 16;  ///< ids below are the listener, the wakeup fds
+
+  std::vector<SummaryRecord> results_;
+  std::optional<MeasurementInfo> running_;
+  std::optional<FrameRecord> latest_;
+  std::chrono::steady_clock::time_point started_;
+
+  JsonWriter writer_;   ///< the record being fanned out
+  JsonWriter scratch_;  ///< replies and notices, so writer_'s line survives
+};
+
+}  // namespace gyrod::daemon
