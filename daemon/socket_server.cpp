@@ -112,7 +112,8 @@ void SocketServer::run(std::chrono::milliseconds flush_timeout) {
           continue;
         }
         if ((ready[i].events & EPOLLIN) != 0) read_from(*c);
-        if ((ready[i].events & EPOLLOUT) != 0) flush(*c, now);
+        // Replies go out at once; otherwise only when the socket can take more.
+        if ((ready[i].events & EPOLLIN) != 0 || (ready[i].events & EPOLLOUT) != 0) flush(*c, now);
       }
     }
     if (more_events_) handle_events();
@@ -190,7 +191,7 @@ void SocketServer::read_from(Client& c) {
     const ssize_t n = ::recv(c.fd.get(), chunk, sizeof chunk, MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EAGAIN || errno == EINTR) return;
-      c.close_reason = "read error";
+      c.close_reason = errno == ECONNRESET ? "connection reset by the client" : "read error";
       return;
     }
     if (n == 0) {
@@ -442,17 +443,27 @@ void SocketServer::handle(const DirectReply& e) {
   if (Client* c = find(e.client)) deliver(*c, e.line);
 }
 
+void SocketServer::notify_dropped(Client& c, std::size_t room_for) {
+  if (c.dropped_pending == 0) return;
+  char text[64];
+  const int n = std::snprintf(text, sizeof text, "{\"class\":\"DROPPED\",\"records\":%lld}\n",
+                              static_cast<long long>(c.dropped_pending));
+  if (n > 0 && c.out.free() >= static_cast<std::size_t>(n) + room_for &&
+      c.out.append(std::string_view(text, static_cast<std::size_t>(n)))) {
+    c.dropped_pending = 0;
+  }
+}
+
 bool SocketServer::deliver(Client& c, std::string_view line) {
   if (c.close_reason != nullptr) return false;
-  if (c.dropped_pending > 0) {
-    // Tell the client what it missed before the next record, if both fit now.
-    JsonWriter notice(64);
-    write_dropped(notice, c.dropped_pending);
-    if (c.out.free() >= notice.size() + line.size()) {
-      c.out.append(notice.view());
-      c.dropped_pending = 0;
-    }
-  }
+  // Tell the client what it missed before the next record, if both fit now.
+  notify_dropped(c, line.size());
+  if (c.dropped_pending == 0 && c.out.append(line)) return true;
+  // Full: hand what we have to the kernel first (a burst of events fills the buffer
+  // before the loop gets to flush it), then try again.
+  flush(c, Clock::now());
+  if (c.close_reason != nullptr) return false;
+  notify_dropped(c, line.size());
   if (c.dropped_pending == 0 && c.out.append(line)) return true;
   if (settings_.socket.overflow == config::SocketConfig::Overflow::disconnect) {
     c.close_reason = "too slow: output buffer full (socket.overflow = \"disconnect\")";
@@ -478,6 +489,14 @@ void SocketServer::flush(Client& c, Clock::time_point now) {
     c.close_reason = "write failed (client gone)";
     c.out.consume(c.out.size());
     return;
+  }
+  if (progress && c.dropped_pending > 0) {
+    // The client reads again: tell it now what it missed, not only with the next record.
+    notify_dropped(c, 0);
+    if (!c.out.empty()) {
+      flush(c, now);
+      return;
+    }
   }
   if (c.out.empty()) {
     c.waiting_since.reset();

@@ -77,6 +77,8 @@ class SocketServer {
 
   /// Queues a complete line for `c`, or drops it (counted) or marks `c` for disconnect.
   bool deliver(Client& c, std::string_view line);
+  /// Queues a DROPPED notice if it fits with `room_for` more bytes.
+  void notify_dropped(Client& c, std::size_t room_for);
   /// The line in writer_ to every watcher, and to `requester` with its tag (via `tagged`).
   void broadcast_to_watchers(std::string_view line, ClientId requester, std::string_view tagged);
   void flush(Client& c, std::chrono::steady_clock::time_point now);
