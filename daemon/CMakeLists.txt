@@ -1,7 +1,11 @@
 # gyrod_daemon: pipeline seam, socket server, LEDs, journal, systemd glue (issue 7). -> all
 add_library(gyrod_daemon STATIC
   daemon_stats.cpp
+  gpiod_led_backend.cpp
   json_writer.cpp
+  led_controller.cpp
+  led_pattern.cpp
+  led_status.cpp
   log.cpp
   measurement_set.cpp
   output_buffer.cpp
