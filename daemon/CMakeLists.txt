@@ -2,6 +2,9 @@
 add_library(gyrod_daemon STATIC
   daemon_stats.cpp
   gpiod_led_backend.cpp
+  journal.cpp
+  journal_reader.cpp
+  journal_recovery.cpp
   json_writer.cpp
   led_controller.cpp
   led_pattern.cpp
@@ -15,6 +18,7 @@ add_library(gyrod_daemon STATIC
   request.cpp
   socket_listener.cpp
   socket_server.cpp
+  utc_time.cpp
 )
 gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")

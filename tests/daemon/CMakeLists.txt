@@ -12,3 +12,8 @@ gyrod_add_gtest(daemon_socket_test
   SOURCES socket_server_test.cpp socket_listener_test.cpp
   LIBS gyrod_daemon gyrod_daemon_test_support
   LABELS threads)
+
+gyrod_add_gtest(daemon_journal_test
+  SOURCES journal_test.cpp
+  LIBS gyrod_daemon
+  LABELS threads)

@@ -1,0 +1,85 @@
+#include "daemon/journal_reader.hpp"
+
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "daemon/journal_format.hpp"
+#include "daemon/record_reader.hpp"
+
+namespace gyrod::daemon {
+
+namespace {
+
+using nlohmann::json;
+
+std::optional<double> number(const json& j, const char* name) {
+  const auto it = j.find(name);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+// Applies one line; false if it is not a journal line we can trust.
+bool apply(JournalContents& c, const json& j, bool with_samples) {
+  if (!j.is_object() || !j.contains("class") || !j.at("class").is_string()) return false;
+  const std::string& cls = j.at("class").get_ref<const std::string&>();
+  if (!c.info) {
+    // The first line must be the header.
+    if (cls != "JOURNAL" || j.value("format", 0) != journal::kFormatVersion) return false;
+    c.info = info_from_json(j);
+    return true;
+  }
+  if (cls == "SAMPLE") {
+    if (!j.contains("seq") || !j.at("seq").is_number_integer()) return false;
+    JournalSample s{j.at("seq").get<std::int64_t>(), number(j, "t"), number(j, "position"), number(j, "position_px")};
+    ++c.samples;
+    if (!c.first_sample) c.first_sample = s;
+    c.last_sample = s;
+    if (with_samples) c.sample_list.push_back(s);
+  } else if (cls == "FIT") {
+    c.last_fit = fit_fields_from_json(j);
+  } else if (cls == "META") {
+    c.info->metadata.merge(metadata_from_json(j));
+  } else if (cls == "RECOVERED") {
+    c.recovered = true;
+  } else if (cls == "SUMMARY") {
+    c.summary = summary_from_json(j);
+  }
+  // Unknown classes from a newer gyrod are skipped, not fatal.
+  return true;
+}
+
+}  // namespace
+
+JournalContents read_journal_file(const std::string& path, bool with_samples) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SystemError("reading journal " + path, errno);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string data = text.str();
+  JournalContents c;
+  c.file_bytes = data.size();
+  std::size_t begin = 0;
+  while (begin < data.size()) {
+    const std::size_t newline = data.find('\n', begin);
+    if (newline == std::string::npos) break;  // torn last line
+    const std::string_view line(data.data() + begin, newline - begin);
+    const json j = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded()) break;
+    try {
+      if (!apply(c, j, with_samples)) break;
+    } catch (const InputError&) {
+      break;
+    }
+    begin = newline + 1;
+    c.valid_bytes = begin;
+  }
+  // META lines may follow the summary (a result annotated later): they count.
+  if (c.summary) c.summary->info.metadata = c.info->metadata;
+  return c;
+}
+
+}  // namespace gyrod::daemon
