@@ -1,7 +1,9 @@
 # gyrod_daemon: pipeline seam, socket server, LEDs, journal, systemd glue (issue 7). -> all
 add_library(gyrod_daemon STATIC
+  daemon.cpp
   daemon_stats.cpp
   gpiod_led_backend.cpp
+  gyrod_main.cpp
   journal.cpp
   journal_reader.cpp
   journal_recovery.cpp
@@ -12,16 +14,25 @@ add_library(gyrod_daemon STATIC
   log.cpp
   measurement_set.cpp
   output_buffer.cpp
+  pipeline_factory.cpp
+  processing_loop.cpp
+  publisher.cpp
   record_serializer.cpp
   record_reader.cpp
   records.cpp
   request.cpp
   socket_listener.cpp
   socket_server.cpp
+  systemd_notifier.cpp
   utc_time.cpp
 )
 gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gyrod_daemon
   PUBLIC gyrod_config gyrod_core ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD)
+  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11)
+
+# The daemon executable.
+add_executable(gyrod gyrod.cpp)
+gyrod_target_defaults(gyrod)
+target_link_libraries(gyrod PRIVATE gyrod_daemon)

@@ -25,6 +25,8 @@ struct DaemonStats {
   std::atomic<std::uint64_t> recovered{0};          ///< measurements recovered from the journal at start
   std::atomic<FitState> fit_state{FitState::idle};  ///< of the running measurement (processing thread)
   std::atomic<std::uint64_t> clients{0};            ///< connected socket clients (socket thread)
+  std::atomic<bool> measuring{false};               ///< a measurement runs (processing thread)
+  std::atomic<std::int64_t> pointer_seen_ns{-1};    ///< steady-clock time of the last frame with a pointer
 };
 
 }  // namespace gyrod::daemon

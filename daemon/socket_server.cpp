@@ -23,7 +23,6 @@ constexpr std::uint64_t kEventsKey = 2;
 constexpr std::uint64_t kStopKey = 3;
 constexpr std::size_t kMaxEventsPerWake = 1024;     // bounded work per loop iteration
 constexpr std::size_t kMaxReadPerWake = 64 * 1024;  // fairness between clients
-constexpr int kIdleTimeoutMs = 500;                 // stall checks and the watchdog's loop counter
 
 using Clock = std::chrono::steady_clock;
 
@@ -94,7 +93,8 @@ void SocketServer::run(std::chrono::milliseconds flush_timeout) {
   constexpr int kMaxReady = 64;
   epoll_event ready[kMaxReady];
   while (!stop_requested_.load()) {
-    const int n = ::epoll_wait(epoll_.get(), ready, kMaxReady, more_events_ ? 0 : kIdleTimeoutMs);
+    const int n = ::epoll_wait(epoll_.get(), ready, kMaxReady,
+                               more_events_ ? 0 : static_cast<int>(settings_.idle_timeout.count()));
     if (n < 0 && errno != EINTR) throw SystemError("epoll_wait", errno);
     const auto now = Clock::now();
     for (int i = 0; i < n; ++i) {

@@ -37,6 +37,8 @@ struct SocketServerSettings {
   config::SocketConfig socket;
   SiteInfo site;
   std::string source;  ///< the source as STATUS names it
+  /// Longest sleep of the event loop (stall checks; the watchdog sees the loop turn).
+  std::chrono::milliseconds idle_timeout{500};
 };
 
 class SocketServer {

@@ -1,7 +1,7 @@
 # Tests of gyrod_daemon (issue 7).
 gyrod_add_gtest(daemon_unit_test
   SOURCES json_writer_test.cpp record_serializer_test.cpp request_test.cpp measurement_set_test.cpp
-          output_buffer_test.cpp led_test.cpp
+          output_buffer_test.cpp led_test.cpp watchdog_gate_test.cpp
   LIBS gyrod_daemon)
 
 add_library(gyrod_daemon_test_support STATIC test_client.cpp)
@@ -17,3 +17,21 @@ gyrod_add_gtest(daemon_journal_test
   SOURCES journal_test.cpp
   LIBS gyrod_daemon
   LABELS threads)
+
+# TEST ONLY: gyrod with the test fake pipeline, for the end-to-end tests and benches.
+add_library(gyrod_test_fake_pipeline STATIC test_fake_pipeline.cpp)
+gyrod_target_defaults(gyrod_test_fake_pipeline)
+target_link_libraries(gyrod_test_fake_pipeline PUBLIC gyrod_daemon)
+add_executable(gyrod_with_test_fake_pipeline gyrod_with_test_fake_pipeline.cpp)
+gyrod_target_defaults(gyrod_with_test_fake_pipeline)
+target_link_libraries(gyrod_with_test_fake_pipeline PRIVATE gyrod_test_fake_pipeline)
+
+gyrod_add_gtest(daemon_e2e_test
+  SOURCES gyrod_e2e_test.cpp child_process.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support
+  LABELS threads)
+add_dependencies(daemon_e2e_test gyrod gyrod_with_test_fake_pipeline)
+target_compile_definitions(daemon_e2e_test PRIVATE
+  GYROD_BIN="$<TARGET_FILE:gyrod>"
+  GYROD_TEST_FAKE_BIN="$<TARGET_FILE:gyrod_with_test_fake_pipeline>"
+  GYROD_SOURCE_DIR="${GYROD_SOURCE_DIR}")

@@ -1,0 +1,178 @@
+#include "daemon/processing_loop.hpp"
+
+#include <sys/stat.h>
+
+#include "daemon/json_writer.hpp"
+#include "daemon/log.hpp"
+#include "daemon/record_serializer.hpp"
+#include "daemon/utc_time.hpp"
+
+namespace gyrod::daemon {
+
+namespace {
+constexpr std::chrono::milliseconds kStepTimeout{100};  // bounds the reaction to commands and stop
+}
+
+ProcessingLoop::ProcessingLoop(const config::Config& config, Pipeline& pipeline, Publisher& publisher, Journal* journal,
+                               Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat)
+    : config_(config),
+      pipeline_(pipeline),
+      publisher_(publisher),
+      journal_(journal),
+      commands_(commands),
+      stats_(stats),
+      heartbeat_(heartbeat) {}
+
+MeasurementId ProcessingLoop::new_id(MeasurementKind kind) const {
+  const std::string base = utc_compact(std::chrono::system_clock::now()) + "-" + config::to_string(kind);
+  for (int n = 1;; ++n) {
+    const std::string text = n == 1 ? base : base + "-" + std::to_string(n);
+    const MeasurementId id(text);
+    if (id == last_id_) continue;
+    struct stat st {};
+    if (journal_ != nullptr && ::stat(journal_->path_of(id).c_str(), &st) == 0) continue;
+    return id;
+  }
+}
+
+void ProcessingLoop::reply_error(ClientId client, const std::string& tag, const std::string& message) {
+  JsonWriter w(512);
+  write_error(w, message, tag);
+  publisher_.reply(DirectReply{client, std::string(w.view())});
+}
+
+bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& metadata, ClientId requester,
+                           const std::string& tag) {
+  if (running_) {
+    reply_error(requester, tag,
+                "START: measurement " + std::string(running_->info.id.view()) + " is running; STOP it first");
+    return false;
+  }
+  Running r;
+  r.info.id = new_id(kind);
+  r.info.kind = kind;
+  r.info.started_utc = utc_iso8601(std::chrono::system_clock::now());
+  r.info.metadata = metadata;
+  last_id_ = r.info.id;
+  MeasurementSetup setup{r.info, config_.fit.of(kind), config_.fit.target_sigma_incr, config_.fit.robust};
+  pipeline_.begin_measurement(setup);
+  if (journal_ != nullptr) journal_->open(r.info);
+  publisher_.started(MeasurementStarted{r.info, requester, tag});
+  log::info("measurement %.*s (%s) started", static_cast<int>(r.info.id.view().size()), r.info.id.view().data(),
+            config::to_string(kind));
+  running_ = std::move(r);
+  stats_.measuring = true;
+  return true;
+}
+
+void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, ClientId requester,
+                         const std::string& tag) {
+  if (!running_) {
+    reply_error(requester, tag, "STOP: no measurement is running");
+    return;
+  }
+  Running r = std::move(*running_);
+  running_.reset();
+  r.info.metadata.merge(extra);
+  SummaryRecord s;
+  s.info = r.info;
+  s.ended_utc = utc_iso8601(std::chrono::system_clock::now());
+  s.t_s = r.last_t_s;
+  s.frames = r.frames;
+  s.frames_lost = r.lost;
+  s.end = reason;
+  s.fit = pipeline_.end_measurement();
+  if (journal_ != nullptr) {
+    if (extra != MeasurementMetadata{}) journal_->meta(r.info.id, extra);
+    journal_->close(s);
+  }
+  log::info("measurement %.*s ended (%s): %lld frames, %lld lost, state %s", static_cast<int>(r.info.id.view().size()),
+            r.info.id.view().data(), to_string(reason), static_cast<long long>(s.frames),
+            static_cast<long long>(s.frames_lost), to_string(s.fit.state));
+  publisher_.ended(MeasurementEnded{std::move(s), requester, tag});
+  stats_.measuring = false;
+  stats_.fit_state = FitState::idle;
+}
+
+void ProcessingLoop::handle_commands() {
+  if (commands_ == nullptr) return;
+  Command command;
+  while (commands_->try_pop(command)) {
+    std::visit(
+        [&](auto& body) {
+          using T = std::decay_t<decltype(body)>;
+          if constexpr (std::is_same_v<T, StartRequest>) {
+            (void)begin(body.kind, body.metadata, command.client, command.tag);
+          } else if constexpr (std::is_same_v<T, StopRequest>) {
+            end(EndReason::stopped, body.metadata, command.client, command.tag);
+          } else if constexpr (std::is_same_v<T, AnnotateRequest>) {
+            const MeasurementId id(body.id);
+            if (running_ && running_->info.id == id) running_->info.metadata.merge(body.metadata);
+            if (journal_ != nullptr) journal_->meta(id, body.metadata);
+            publisher_.annotated(MeasurementAnnotated{id, body.metadata, command.client, command.tag});
+          }
+        },
+        command.body);
+  }
+}
+
+void ProcessingLoop::on_frame(PipelineFrame& frame) {
+  FrameRecord& record = frame.record;
+  source_frames_lost_ = frame.source_frames_lost;
+  stats_.frames.fetch_add(1, std::memory_order_relaxed);
+  stats_.frames_lost.store(static_cast<std::uint64_t>(frame.source_frames_lost), std::memory_order_relaxed);
+  if (record.position_incr) {
+    stats_.pointer_seen_ns.store(std::chrono::steady_clock::now().time_since_epoch().count(),
+                                 std::memory_order_relaxed);
+  }
+  if (running_) {
+    Running& r = *running_;
+    if (r.lost_at_start < 0) r.lost_at_start = frame.source_frames_lost;
+    ++r.frames;
+    r.lost = frame.source_frames_lost - r.lost_at_start;
+    r.last_t_s = record.t_s;
+    record.measurement = r.info.id;
+    record.frames_lost = r.lost;
+    stats_.fit_state.store(record.fit.state, std::memory_order_relaxed);
+    if (journal_ != nullptr) journal_->sample(record);
+  } else {
+    record.measurement = MeasurementId();
+    record.frames_lost.reset();
+  }
+  publisher_.frame(record);
+}
+
+void ProcessingLoop::run() {
+  if (config_.measurement.autostart_for(config_.source.kind)) begin(config_.measurement.kind, {}, 0, "");
+  PipelineFrame frame;
+  try {
+    while (!stop_.load()) {
+      handle_commands();
+      const StepResult step = pipeline_.next(kStepTimeout, frame);
+      heartbeat_.processing.fetch_add(1, std::memory_order_relaxed);
+      stats_.source_state.store(pipeline_.source_state(), std::memory_order_relaxed);
+      if (step == StepResult::frame) {
+        on_frame(frame);
+      } else if (step == StepResult::end_of_stream) {
+        stream_ended_ = true;
+        break;
+      } else {
+        publisher_.idle();
+      }
+      if (!publisher_.healthy()) {
+        log::error("records can no longer be delivered (the reader of --stdout went away); stopping");
+        publisher_failed_ = true;
+        break;
+      }
+    }
+  } catch (...) {
+    // The pipeline cannot go on: keep what the measurement has.
+    if (running_) end(EndReason::source_lost, {}, 0, "");
+    publisher_.idle();
+    throw;
+  }
+  if (running_) end(stream_ended_ ? EndReason::end_of_stream : EndReason::shutdown, {}, 0, "");
+  publisher_.idle();
+}
+
+}  // namespace gyrod::daemon

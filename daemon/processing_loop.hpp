@@ -1,0 +1,69 @@
+#pragma once
+// The processing thread's loop: takes frames from the pipeline, runs the measurement
+// lifecycle (autostart, START/STOP/ANNOTATE from clients, end of stream, shutdown)
+// and hands every record to the publisher and the journal. It never waits for a
+// client or the disk: the publisher and the journal take records without blocking
+// (except the --stdout stream, whose reader sets the pace by design).
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "config/config.hpp"
+#include "daemon/daemon_stats.hpp"
+#include "daemon/events.hpp"
+#include "daemon/handoff.hpp"
+#include "daemon/journal.hpp"
+#include "daemon/pipeline.hpp"
+#include "daemon/publisher.hpp"
+
+namespace gyrod::daemon {
+
+class ProcessingLoop {
+ public:
+  /// `journal` and `commands` may be null (no journal; no clients, as with --stdout).
+  ProcessingLoop(const config::Config& config, Pipeline& pipeline, Publisher& publisher, Journal* journal,
+                 Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat);
+
+  /// Until request_stop() or the end of the stream. A running measurement ends with
+  /// end "end-of-stream" or "shutdown". Exceptions from the pipeline propagate (after
+  /// the running measurement was ended with what it had: end "source-lost").
+  void run();
+  /// From any thread.
+  void request_stop() { stop_ = true; }
+  [[nodiscard]] bool stream_ended() const { return stream_ended_.load(); }
+  /// The publisher failed (the --stdout reader went away): not a clean end.
+  [[nodiscard]] bool publisher_failed() const { return publisher_failed_.load(); }
+
+ private:
+  void handle_commands();
+  void on_frame(PipelineFrame& frame);
+  bool begin(MeasurementKind kind, const MeasurementMetadata& metadata, ClientId requester, const std::string& tag);
+  void end(EndReason reason, const MeasurementMetadata& extra, ClientId requester, const std::string& tag);
+  void reply_error(ClientId client, const std::string& tag, const std::string& message);
+  [[nodiscard]] MeasurementId new_id(MeasurementKind kind) const;
+
+  const config::Config& config_;
+  Pipeline& pipeline_;
+  Publisher& publisher_;
+  Journal* journal_;
+  Handoff<Command>* commands_;
+  DaemonStats& stats_;
+  Heartbeat& heartbeat_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> stream_ended_{false};
+  std::atomic<bool> publisher_failed_{false};
+
+  struct Running {
+    MeasurementInfo info;
+    std::int64_t frames = 0;
+    std::int64_t lost_at_start = -1;  ///< source_frames_lost at the first frame
+    std::int64_t lost = 0;
+    std::optional<double> last_t_s;
+  };
+  std::optional<Running> running_;
+  std::int64_t source_frames_lost_ = 0;
+  MeasurementId last_id_;
+};
+
+}  // namespace gyrod::daemon
