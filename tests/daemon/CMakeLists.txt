@@ -35,3 +35,7 @@ target_compile_definitions(daemon_e2e_test PRIVATE
   GYROD_BIN="$<TARGET_FILE:gyrod>"
   GYROD_TEST_FAKE_BIN="$<TARGET_FILE:gyrod_with_test_fake_pipeline>"
   GYROD_SOURCE_DIR="${GYROD_SOURCE_DIR}")
+
+add_test(NAME daemon.systemd_units
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh $<TARGET_FILE:gyrod> ${GYROD_SOURCE_DIR})
+set_tests_properties(daemon.systemd_units PROPERTIES LABELS "daemon" SKIP_RETURN_CODE 77)
