@@ -60,6 +60,16 @@ TEST(ConfigExample, ListsEveryKnownKey) {
   }
 }
 
+TEST(ConfigExample, TheReferenceDocumentsEveryKey) {
+  std::ifstream in(std::string(GYROD_SOURCE_DIR) + "/docs/config.md");
+  std::ostringstream text;
+  text << in.rdbuf();
+  ASSERT_FALSE(text.str().empty());
+  for (const auto& key : known_keys()) {
+    EXPECT_NE(text.str().find("`" + key + "`"), std::string::npos) << "docs/config.md does not document " << key;
+  }
+}
+
 TEST(ConfigExample, UncommentingEveryOptionalKeyStillLoads) {
   // The commented-out keys are examples a user uncomments: they must be valid as shown.
   std::string text = std::regex_replace(read_example(), std::regex(R"((^|\n)# ([a-z_0-9]+ = ))"), "$1$2");
