@@ -2,7 +2,6 @@
 // loader knows, in the right section, and its values must be exactly the defaults.
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -23,20 +22,42 @@ std::string read_example() {
   return text.str();
 }
 
+// std::regex is avoided: GCC 12 warns inside it under the sanitizers.
+bool is_key_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+// "[section]" -> "section"; empty if the line is not a section header.
+std::string header_of(const std::string& line) {
+  if (line.size() < 3 || line.front() != '[' || line.back() != ']') return "";
+  const std::string name = line.substr(1, line.size() - 2);
+  for (const char c : name) {
+    if (!is_key_char(c) && c != '.') return "";
+  }
+  return name;
+}
+
+// "key = ..." -> "key" (with commented = true also "# key = ..."); empty otherwise.
+std::string key_of(const std::string& line, bool commented) {
+  std::size_t at = 0;
+  if (commented && line.rfind("# ", 0) == 0) at = 2;
+  std::size_t end = at;
+  while (end < line.size() && is_key_char(line[end])) ++end;
+  if (end == at || line.compare(end, 3, " = ") != 0) return "";
+  return line.substr(at, end - at);
+}
+
 // "section.key" for every line `key = ...` or `# key = ...` under a [section] header.
 std::set<std::string> keys_in_example(const std::string& text) {
-  static const std::regex header(R"(^\[([a-z_.]+)\]\s*$)");
-  static const std::regex key_line(R"(^(# )?([a-z_0-9]+) = .*$)");
   std::set<std::string> keys;
   std::istringstream lines(text);
   std::string section;
   for (std::string line; std::getline(lines, line);) {
-    std::smatch m;
-    if (std::regex_match(line, m, header)) {
-      section = m[1];
+    if (const std::string h = header_of(line); !h.empty()) {
+      section = h;
       keys.insert(section);
-    } else if (std::regex_match(line, m, key_line)) {
-      keys.insert(section.empty() ? std::string(m[2]) : section + "." + std::string(m[2]));
+    } else if (const std::string k = key_of(line, true); !k.empty()) {
+      keys.insert(section.empty() ? k : section + "." + k);
     }
   }
   return keys;
@@ -72,8 +93,13 @@ TEST(ConfigExample, TheReferenceDocumentsEveryKey) {
 
 TEST(ConfigExample, UncommentingEveryOptionalKeyStillLoads) {
   // The commented-out keys are examples a user uncomments: they must be valid as shown.
-  std::string text = std::regex_replace(read_example(), std::regex(R"((^|\n)# ([a-z_0-9]+ = ))"), "$1$2");
-  text = std::regex_replace(text, std::regex(R"(\nchip = "")"), "\nchip = \"gpiochip0\"");
+  std::istringstream lines(read_example());
+  std::string text;
+  for (std::string line; std::getline(lines, line);) {
+    if (!key_of(line, true).empty() && key_of(line, false).empty()) line = line.substr(2);  // uncomment
+    if (line.rfind("chip = \"\"", 0) == 0) line = "chip = \"gpiochip0\"";
+    text += line + "\n";
+  }
   const Config c = parse_config(text, "uncommented.toml");
   EXPECT_TRUE(c.fit.gyro.omega_rad_s.has_value());
   EXPECT_TRUE(c.fit.tracking.damping_per_s.has_value());
@@ -87,20 +113,18 @@ TEST(ConfigExample, UncommentingEveryOptionalKeyStillLoads) {
 // key's line and dotted name: every key is type-checked.
 TEST(ConfigExample, EveryKeyIsTypeChecked) {
   const std::string text = read_example();
-  static const std::regex header(R"(^\[([a-z_.]+)\]\s*$)");
-  static const std::regex key_line(R"(^([a-z_0-9]+) = .*$)");
   std::istringstream lines(text);
   std::vector<std::string> all;
   for (std::string line; std::getline(lines, line);) all.push_back(line);
   std::string section;
   int checked = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
-    std::smatch m;
-    if (std::regex_match(all[i], m, header)) section = m[1];
-    if (!std::regex_match(all[i], m, key_line)) continue;
-    const std::string key = section + "." + std::string(m[1]);
+    if (const std::string h = header_of(all[i]); !h.empty()) section = h;
+    const std::string name = key_of(all[i], false);
+    if (name.empty()) continue;
+    const std::string key = section + "." + name;
     auto mutated = all;
-    mutated[i] = std::string(m[1]) + " = { wrong = 1 }";
+    mutated[i] = name + " = { wrong = 1 }";
     std::string joined;
     for (const auto& l : mutated) joined += l + "\n";
     try {

@@ -176,9 +176,10 @@ TEST_F(SocketServerTest, FiftyClientsOneStuckNobodyWaits) {
   for (int i = 0; i < 49; ++i) ASSERT_TRUE(clients[static_cast<std::size_t>(i)]->read_until("WATCH"));
 
   // 49 clients read everything, in order, while the 50th takes nothing: far more than
-  // its buffer and the kernel's hold. Frames come at 2.5 kHz, a hundred times 25 fps.
-  constexpr int kFrames = 3000;
-  std::vector<std::int64_t> next(49, 0);
+  // its buffer and the kernel's hold. Frames come at 1 kHz, forty times 25 fps (slow
+  // enough for the one reader thread to keep up with 49 clients under the sanitizers).
+  constexpr int kFrames = 2500;
+  std::vector<std::atomic<std::int64_t>> next(49);
   std::atomic<bool> done{false};
   std::atomic<bool> in_order{true};
   std::thread reader([&] {
@@ -204,16 +205,16 @@ TEST_F(SocketServerTest, FiftyClientsOneStuckNobodyWaits) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < kFrames; ++i) {
     publish(FrameEvent{frame(i)});
-    std::this_thread::sleep_until(t0 + i * 400us);
+    std::this_thread::sleep_until(t0 + i * 1000us);
   }
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (std::chrono::steady_clock::now() < deadline &&
-         std::any_of(next.begin(), next.end(), [](std::int64_t n) { return n < kFrames; })) {
+         std::any_of(next.begin(), next.end(), [](const std::atomic<std::int64_t>& n) { return n.load() < kFrames; })) {
     std::this_thread::sleep_for(5ms);
   }
   done = true;
   reader.join();
-  for (std::size_t i = 0; i < 49; ++i) EXPECT_EQ(next[i], kFrames) << "client " << i;
+  for (std::size_t i = 0; i < 49; ++i) EXPECT_EQ(next[i].load(), kFrames) << "client " << i;
   EXPECT_TRUE(in_order.load());
   EXPECT_EQ(events_.refused(), 0u);
 

@@ -92,11 +92,13 @@ int TestClient::pump(const std::function<void(const std::string&)>& on_line) {
     buffer_.append(chunk, static_cast<std::size_t>(n));
   }
   int lines = 0;
-  for (auto newline = buffer_.find('\n'); newline != std::string::npos; newline = buffer_.find('\n')) {
-    on_line(buffer_.substr(0, newline));
-    buffer_.erase(0, newline + 1);
+  std::size_t begin = 0;
+  for (auto newline = buffer_.find('\n'); newline != std::string::npos; newline = buffer_.find('\n', begin)) {
+    on_line(buffer_.substr(begin, newline - begin));
+    begin = newline + 1;
     ++lines;
   }
+  buffer_.erase(0, begin);  // once, not per line
   return lines;
 }
 
