@@ -2,6 +2,7 @@
 // thread (it publishes events and takes commands).
 #include "daemon/socket_server.hpp"
 
+#include <random>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -313,6 +314,49 @@ TEST_F(SocketServerTest, ShutdownDeliversTheLastRecords) {
   EXPECT_EQ(summary->at("end"), "shutdown");
   EXPECT_FALSE(c.read(1000ms));
   EXPECT_TRUE(c.eof());
+}
+
+// Random bytes, request fragments, over-long lines and abrupt disconnects from many
+// clients: the server answers what it can, and a new client is served normally after.
+TEST_F(SocketServerTest, FuzzedInputOverTheSocketBreaksNothing) {
+  config::SocketConfig socket;
+  socket.max_line_bytes = 512;
+  start(socket);
+  static const char* kPieces[] = {
+      "{\"class\":\"", "STATUS", "WATCH",    "START", "\"kind\":\"gyro\"", "}",      "\n", "\r\n", "{", "\"tag\":",
+      "\"x\"",         ",",      "\xff\xfe", "\\",    "\"decimate\":0",    "RESULTS"};
+  std::mt19937_64 rng(3);
+  std::uint64_t bytes = 0;
+  for (int round = 0; round < 4; ++round) {
+    std::vector<std::unique_ptr<TestClient>> clients;
+    for (int i = 0; i < 16; ++i) clients.push_back(std::make_unique<TestClient>(path()));
+    for (int k = 0; k < 1500; ++k) {
+      auto& c = *clients[rng() % clients.size()];
+      std::string chunk;
+      const int parts = 1 + static_cast<int>(rng() % 8);
+      for (int p = 0; p < parts; ++p) {
+        if (rng() % 5 == 0) {
+          chunk += std::string(1 + rng() % 700, static_cast<char>(rng()));
+        } else {
+          chunk += kPieces[rng() % std::size(kPieces)];
+        }
+      }
+      try {
+        c.send_raw(chunk);
+        bytes += chunk.size();
+      } catch (const std::exception&) {
+        // the server may have closed a client whose buffer overflowed: fine
+      }
+      c.pump([](const std::string& line) { ASSERT_TRUE(json::accept(line)) << line; });
+    }
+    // Half the clients vanish mid-line, the others stay.
+    clients.resize(8);
+  }
+  TestClient fresh(path());
+  fresh.send_line(R"({"class":"STATUS"})");
+  const auto status = fresh.read_until("STATUS");
+  ASSERT_TRUE(status) << "the server stopped answering after " << bytes << " fuzzed bytes";
+  EXPECT_EQ(status->at("class"), "STATUS");
 }
 
 TEST_F(SocketServerTest, SeededResultsAreListed) {
