@@ -25,6 +25,7 @@ add_library(gyrod_daemon STATIC
   socket_server.cpp
   systemd_notifier.cpp
   utc_time.cpp
+  write_all.cpp
 )
 gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,7 @@
 #include "daemon/log.hpp"
 #include "daemon/protocol.hpp"
 #include "daemon/record_serializer.hpp"
+#include "daemon/write_all.hpp"
 
 namespace gyrod::daemon {
 
@@ -34,37 +35,13 @@ void sync_directory(const std::string& path) {
   if (dir) ::fsync(dir.get());  // makes a new file's directory entry durable
 }
 
-void write_metadata_line(JsonWriter& w, const MeasurementId& id, const MeasurementMetadata& md) {
+void write_metadata_line(JsonWriter& w, const MeasurementId& id, const MeasurementMetadata& metadata) {
   w.begin_object();
   w.field("class", "META");
   w.field("id", id.view());
-  if (md.alpha_s_gon) {
-    w.field("alpha_s", md.alpha_s_gon->value);
-    w.field("alpha_s_sigma", md.alpha_s_gon->sigma);
-  }
-  if (md.z_gon) {
-    w.field("z", md.z_gon->value);
-    w.field("z_sigma", md.z_gon->sigma);
-  }
-  if (md.w1k_rad_s) {
-    w.field("w1k", md.w1k_rad_s->value);
-    w.field("w1k_sigma", md.w1k_rad_s->sigma);
-  }
-  if (md.note) w.field("note", *md.note);
+  write_metadata_members(w, metadata);
   w.end_object();
   w.end_line();
-}
-
-bool write_all(int fd, std::string_view data) {
-  while (!data.empty()) {
-    const ssize_t n = ::write(fd, data.data(), data.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    data.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return true;
 }
 
 }  // namespace

@@ -17,24 +17,13 @@
 #include "daemon/record_serializer.hpp"
 #include "daemon/unique_fd.hpp"
 #include "daemon/utc_time.hpp"
+#include "daemon/write_all.hpp"
 
 namespace gyrod::daemon {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-bool write_all(int fd, std::string_view data) {
-  while (!data.empty()) {
-    const ssize_t n = ::write(fd, data.data(), data.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    data.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return true;
-}
 
 // Completes an interrupted journal file; returns its summary.
 SummaryRecord complete(int fd, const std::string& path, const JournalContents& c, RecoveredMeasurement& report) {

@@ -7,6 +7,7 @@
 
 #include "daemon/log.hpp"
 #include "daemon/record_serializer.hpp"
+#include "daemon/write_all.hpp"
 
 namespace gyrod::daemon {
 
@@ -26,16 +27,9 @@ StreamPublisher::~StreamPublisher() {
 }
 
 void StreamPublisher::flush() {
-  std::string_view data = buffer_.view();
-  while (ok_ && !data.empty()) {
-    const ssize_t n = ::write(fd_, data.data(), data.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      log::error("writing the record stream: %s", std::strerror(errno));
-      ok_ = false;
-      break;
-    }
-    data.remove_prefix(static_cast<std::size_t>(n));
+  if (ok_ && buffer_.size() > 0 && !write_all(fd_, buffer_.view())) {
+    log::error("writing the record stream: %s", std::strerror(errno));
+    ok_ = false;
   }
   buffer_.clear();
   last_flush_ = std::chrono::steady_clock::now();

@@ -50,7 +50,10 @@ void write_info_members(JsonWriter& w, const MeasurementInfo& info) {
   w.field("id", info.id.view());
   w.field("kind", config::to_string(info.kind));
   w.field("started", info.started_utc);
-  const auto& m = info.metadata;
+  write_metadata_members(w, info.metadata);
+}
+
+void write_metadata_members(JsonWriter& w, const MeasurementMetadata& m) {
   write_reading(w, "alpha_s", "alpha_s_sigma", m.alpha_s_gon);
   write_reading(w, "z", "z_sigma", m.z_gon);
   write_reading(w, "w1k", "w1k_sigma", m.w1k_rad_s);

@@ -29,6 +29,7 @@ void write_watch(JsonWriter& w, bool enable, std::int64_t decimate, std::string_
 // Members shared by several records, written into an object the caller has opened.
 void write_fit_members(JsonWriter& w, const FitFields& fit);
 void write_info_members(JsonWriter& w, const MeasurementInfo& info);
+void write_metadata_members(JsonWriter& w, const MeasurementMetadata& metadata);
 void write_summary_members(JsonWriter& w, const SummaryRecord& summary);
 
 }  // namespace gyrod::daemon
