@@ -82,7 +82,6 @@ int Daemon::run_threads(int signal_fd) {
 
   // 1. What the journal holds, and what a crash interrupted.
   std::vector<SummaryRecord> results;
-  std::unique_ptr<Journal> journal;
   if (options_.journal) {
     const std::string directory = config.journal.directory + "/journal";
     JournalScan scan = scan_and_recover(directory);
@@ -93,8 +92,6 @@ int Daemon::run_threads(int signal_fd) {
     }
     log::info("journal: %zu measurement(s) in %s", scan.results.size(), directory.c_str());
     results = std::move(scan.results);
-    journal = std::make_unique<Journal>(config.journal.directory,
-                                        std::chrono::duration<double>(config.journal.fsync_interval_s), stats_);
   }
 
   // 2. The socket (or the stream), 3. the pipeline.
@@ -114,6 +111,12 @@ int Daemon::run_threads(int signal_fd) {
     }
     server = std::make_unique<SocketServer>(settings, events, commands, stats_, std::move(results));
     publisher = std::make_unique<SocketPublisher>(events);
+  }
+  // The journal's thread starts after the socket is bound (which sets the umask briefly).
+  std::unique_ptr<Journal> journal;
+  if (options_.journal) {
+    journal = std::make_unique<Journal>(config.journal.directory,
+                                        std::chrono::duration<double>(config.journal.fsync_interval_s), stats_);
   }
   pipeline_->start(heartbeat_);
   log::info("source: %s", pipeline_->describe_source().c_str());

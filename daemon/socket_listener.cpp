@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include <grp.h>
@@ -88,6 +89,16 @@ SocketListener::SocketListener(const config::SocketConfig& config) : path_(confi
   const std::string directory = slash == 0 ? "/" : path_.substr(0, slash);
   check_socket_directory(directory);
   const sockaddr_un address = address_of(path_);
+  std::optional<gid_t> gid;
+  if (!config.group.empty()) {
+    gid = group_id(config.group);
+    // Members of socket.group must be able to reach the socket through its directory
+    // (0750): the directory gets the group too.
+    if (::chown(directory.c_str(), static_cast<uid_t>(-1), *gid) != 0) {
+      throw SystemError("chown " + directory + " to group " + config.group + " (is gyrod's user in that group?)",
+                        errno);
+    }
+  }
 
   struct stat st {};
   if (::lstat(path_.c_str(), &st) == 0) {
@@ -116,7 +127,7 @@ SocketListener::SocketListener(const config::SocketConfig& config) : path_(confi
     device_ = st.st_dev;
     inode_ = st.st_ino;
   }
-  if (!config.group.empty() && ::chown(path_.c_str(), static_cast<uid_t>(-1), group_id(config.group)) != 0) {
+  if (gid && ::chown(path_.c_str(), static_cast<uid_t>(-1), *gid) != 0) {
     throw SystemError("chown " + path_ + " to group " + config.group + " (is gyrod's user in that group?)", errno);
   }
   if (::chmod(path_.c_str(), static_cast<mode_t>(config.mode)) != 0) throw SystemError("chmod " + path_, errno);

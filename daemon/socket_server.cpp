@@ -146,8 +146,12 @@ void SocketServer::accept_clients() {
     UniqueFd fd(::accept4(listener_.fd(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
     if (!fd) {
       if (errno == EAGAIN || errno == EINTR) return;
-      if (errno == EMFILE || errno == ENFILE) {
-        log::warning("cannot accept a client: %s", std::strerror(errno));
+      if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+        // Out of descriptors or memory: the listener stays readable, so stop watching
+        // it for a second instead of spinning on it.
+        log::warning("cannot accept a client: %s; not accepting for 1 s", std::strerror(errno));
+        ::epoll_ctl(epoll_.get(), EPOLL_CTL_DEL, listener_.fd(), nullptr);
+        accept_paused_until_ = Clock::now() + std::chrono::seconds(1);
         return;
       }
       log::warning("accept: %s", std::strerror(errno));
@@ -518,6 +522,10 @@ void SocketServer::update_interest(Client& c) {
 }
 
 void SocketServer::reap(Clock::time_point now) {
+  if (accept_paused_until_ && now >= *accept_paused_until_) {
+    accept_paused_until_.reset();
+    add_to_epoll(epoll_.get(), listener_.fd(), EPOLLIN, kListenerKey);
+  }
   const auto stall = std::chrono::duration<double>(settings_.socket.stall_timeout_s);
   std::vector<std::pair<ClientId, const char*>> closing;
   for (auto& [id, c] : clients_) {

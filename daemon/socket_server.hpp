@@ -98,6 +98,7 @@ class SocketServer {
   UniqueFd stop_fd_;
   std::atomic<bool> stop_requested_{false};
   bool more_events_ = false;
+  std::optional<std::chrono::steady_clock::time_point> accept_paused_until_;  ///< after EMFILE
 
   std::unordered_map<ClientId, std::unique_ptr<Client>> clients_;
   ClientId next_id_ = 16;  ///< ids below are the listener, the wakeup fds

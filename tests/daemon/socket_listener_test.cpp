@@ -92,6 +92,21 @@ TEST(SocketListener, RefusesToReplaceAFile) {
   EXPECT_THAT(error_of(at(dir / "gyrod.sock")), HasSubstr("exists and is not a socket"));
 }
 
+TEST(SocketListener, TheGroupOwnsTheSocketAndItsDirectory) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to give files to another group";
+  TempDir dir;
+  auto c = at(dir / "run/gyrod.sock");
+  c.group = "daemon";  // in Debian's base-passwd, gid 1
+  SocketListener listener(c);
+  struct stat socket_st {};
+  struct stat dir_st {};
+  ASSERT_EQ(::stat(c.path.c_str(), &socket_st), 0);
+  ASSERT_EQ(::stat((dir / "run").c_str(), &dir_st), 0);
+  EXPECT_EQ(socket_st.st_gid, 1u);
+  EXPECT_EQ(dir_st.st_gid, 1u) << "members of the group could not reach the socket";
+  EXPECT_EQ(socket_st.st_mode & 0777u, 0660u);
+}
+
 TEST(SocketListener, UnknownGroupNamesTheFix) {
   TempDir dir;
   auto c = at(dir / "gyrod.sock");
