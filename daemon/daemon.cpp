@@ -57,6 +57,9 @@ Daemon::Daemon(DaemonOptions options, std::unique_ptr<Pipeline> pipeline, std::u
       notifier_(notifier),
       wake_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   if (!wake_) throw SystemError("eventfd", errno);
+  // On a stream nobody can send START: the measurement starts with the first frame,
+  // so the stream always ends with a SUMMARY.
+  if (options_.stdout_mode) options_.config.measurement.autostart = true;
 }
 
 Daemon::~Daemon() = default;

@@ -2,6 +2,7 @@
 // until the pipeline is integrated) and gyrod linked with the TEST FAKE pipeline,
 // driven over its real socket, its stdout, signals, sd_notify and its journal.
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -113,7 +114,7 @@ TEST_F(GyrodE2E, CheckConfig) {
 
 // The acceptance checks' command line, with the fake pipeline behind it.
 TEST_F(GyrodE2E, StdoutModeStreamsFramesAndEndsWithASummary) {
-  const std::string config = write_config();
+  const std::string config = write_config("[measurement]\nautostart = false\n");  // a stream starts one anyway
   auto gyrod = spawn({"--config", config, "--replay", dir_.path(), "--speed", "max", "--stdout"},
                      "fps=0,frames=300,lose_every=50,no_pointer_every=40");
   ASSERT_EQ(gyrod->wait(30s), 0) << gyrod->stderr_text();
@@ -331,29 +332,32 @@ TEST_F(GyrodE2E, WatchdogIsFedOnlyWhileProcessingAdvances) {
                      {{"NOTIFY_SOCKET", notify_path}, {"WATCHDOG_USEC", "400000"}});
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::pair<double, std::string>> messages;
-  while (std::chrono::steady_clock::now() - start < 4s) {
+  std::optional<double> ready_at;
+  for (;;) {
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if ((ready_at && now > *ready_at + 4.0) || now > 30.0) break;
     char buffer[1024];
     const ssize_t n = ::recv(notify.get(), buffer, sizeof buffer, 0);
-    if (n > 0) {
-      messages.emplace_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                            std::string(buffer, static_cast<std::size_t>(n)));
-    }
+    if (n <= 0) continue;
+    messages.emplace_back(now, std::string(buffer, static_cast<std::size_t>(n)));
+    if (!ready_at && messages.back().second.find("READY=1") != std::string::npos) ready_at = now;
   }
-  ASSERT_FALSE(messages.empty());
+  ASSERT_TRUE(ready_at) << "no READY=1";
   EXPECT_THAT(messages.front().second, HasSubstr("READY=1"));
   EXPECT_THAT(messages.front().second, HasSubstr("STATUS="));
   double last_ping = -1;
   int pings = 0;
   for (const auto& [t, m] : messages) {
     if (m == "WATCHDOG=1") {
-      last_ping = t;
+      last_ping = t - *ready_at;
       ++pings;
     }
   }
-  // Frames stop at 1.5 s; pings (every 0.2 s before) stop within two check periods.
+  // Frames stop 1.5 s after the start; pings (every 0.2 s until then) stop within a
+  // couple of check periods, and none comes in the 1.5 s after that.
   EXPECT_GE(pings, 4);
-  EXPECT_LT(last_ping, 2.2);
   EXPECT_GT(last_ping, 1.0);
+  EXPECT_LT(last_ping, 2.5);
   gyrod->signal(SIGKILL);  // wedged: SIGTERM cannot finish (systemd would SIGABRT it)
   (void)gyrod->wait(10s);
   EXPECT_THAT(gyrod->stderr_text(), HasSubstr("watchdog: processing did not advance"));
