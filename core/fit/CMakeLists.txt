@@ -1,1 +1,16 @@
-# gyrod_core: fit sources are added here (target_sources(gyrod_core PRIVATE ...)).
+# gyrod_core: the oscillation fitter (issue 4; docs/fitter.md).
+target_sources(gyrod_core PRIVATE
+  fit_config.cpp
+  fit_model.cpp
+  robust_loss.cpp
+  normal_equations.cpp
+  normal_solve.cpp
+  sample_store.cpp
+  bin_means.cpp
+  start_values.cpp
+  least_squares.cpp
+  overtone_search.cpp
+  estimate_report.cpp
+  batch_fit.cpp
+  synthetic_series.cpp
+)

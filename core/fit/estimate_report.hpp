@@ -1,0 +1,57 @@
+#pragma once
+// From a solved fit (parameters and covariance) to what is reported: (A, phi) from
+// (a1, a2) with first-order propagation of the covariance, and the decision which fields
+// the data determine. A field is given only where the linearised covariance is a fair
+// description of the uncertainty (docs/fitter.md, "States"): the phase uncertainty that
+// w and lam leave over the span is small, the amplitude is significant, and the mean's
+// sigma is well below the swing. Otherwise the state is "acquiring", with the reason.
+
+#include <cstdint>
+#include <cstdio>
+
+#include "core/fit/fit_config.hpp"
+#include "core/fit/fit_estimate.hpp"
+#include "core/fit/fit_model.hpp"
+
+namespace gyrod::core::fit {
+
+/// Thresholds of the determination test (docs/fitter.md explains and measures them).
+struct DeterminationLimits {
+  double max_phase_spread_rad = 0.5;     ///< sigma_w * span and sigma_lam * span, each
+  double min_amplitude_snr = 5.0;        ///< A / sigma_A
+  double max_mean_sigma_fraction = 0.1;  ///< sigma_b / A
+  double min_overtone_snr = 3.0;         ///< A2 / sigma_A2 for the overtone to be reported
+};
+
+struct SolvedFit {
+  const FitModel* model = nullptr;
+  ParamVector x;
+  ParamMatrix covariance;
+  double residual_rms_incr = 0.0;
+  std::int64_t samples_used = 0;
+  std::int64_t samples_rejected = 0;
+  std::int64_t samples_invalid = 0;
+  double span_s = 0.0;
+  bool settled = true;  ///< the solver has converged (not mid-way in a damped search)
+};
+
+/// Standard deviation of A and phi from the covariance of (a1, a2).
+[[nodiscard]] ParameterEstimate amplitude_of(const ParamVector& x, const ParamMatrix& cov, int cos_index,
+                                             int sin_index);
+[[nodiscard]] ParameterEstimate phase_of(const ParamVector& x, const ParamMatrix& cov, int cos_index, int sin_index);
+
+/// Fills every field of `out` (state, criterion, parameters, counts); never allocates.
+void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out,
+            const DeterminationLimits& limits = DeterminationLimits{});
+
+/// Writes the criterion text (printf-style, truncated to the fixed buffer).
+template <typename... Args>
+void set_criterion(FitEstimate& out, const char* format, Args... args) {
+  std::snprintf(out.criterion.data(), out.criterion.size(), format, args...);
+}
+
+/// An "acquiring" estimate: counts only, every parameter absent; the caller then sets the
+/// criterion.
+void clear_to_acquiring(FitEstimate& out, std::int64_t used, std::int64_t invalid, double span_s);
+
+}  // namespace gyrod::core::fit

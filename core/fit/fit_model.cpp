@@ -1,0 +1,104 @@
+#include "core/fit/fit_model.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace gyrod::core::fit {
+
+FitModel::FitModel(bool drift, bool overtone) : drift_(drift), overtone_(overtone) {
+  index_.fill(-1);
+  auto add = [this](Param p) { index_[static_cast<int>(p)] = size_++; };
+  add(Param::mean);
+  if (drift_) add(Param::drift);
+  add(Param::main_cos);
+  add(Param::main_sin);
+  add(Param::main_damping);
+  add(Param::main_omega);
+  if (overtone_) {
+    add(Param::over_cos);
+    add(Param::over_sin);
+    add(Param::over_damping);
+    add(Param::over_omega);
+  }
+}
+
+double FitModel::value(const ParamVector& x, double t_s) const {
+  auto term = [&](Param c, Param s, Param lam, Param w) {
+    const double arg = x[index(w)] * t_s;
+    return std::exp(x[index(lam)] * t_s) * (x[index(c)] * std::cos(arg) + x[index(s)] * std::sin(arg));
+  };
+  double u = x[index(Param::mean)];
+  if (drift_) u += x[index(Param::drift)] * t_s;
+  u += term(Param::main_cos, Param::main_sin, Param::main_damping, Param::main_omega);
+  if (overtone_) u += term(Param::over_cos, Param::over_sin, Param::over_damping, Param::over_omega);
+  return u;
+}
+
+double FitModel::value_and_gradient(const ParamVector& x, double t_s, double* row) const {
+  // (42) per damped term: e^{lam t}(a1 cos wt + a2 sin wt); d/dlam = t * term,
+  // d/dw = t e^{lam t}(-a1 sin wt + a2 cos wt).
+  auto term = [&](Param c, Param s, Param lam, Param w) {
+    const int ic = index(c);
+    const int is = index(s);
+    const double arg = x[index(w)] * t_s;
+    const double cw = std::cos(arg);
+    const double sw = std::sin(arg);
+    const double e = std::exp(x[index(lam)] * t_s);
+    const double ec = e * cw;
+    const double es = e * sw;
+    const double v = x[ic] * ec + x[is] * es;
+    row[ic] = ec;
+    row[is] = es;
+    row[index(lam)] = t_s * v;
+    row[index(w)] = t_s * (x[is] * ec - x[ic] * es);
+    return v;
+  };
+  double u = x[index(Param::mean)];
+  row[index(Param::mean)] = 1.0;
+  if (drift_) {
+    u += x[index(Param::drift)] * t_s;
+    row[index(Param::drift)] = t_s;
+  }
+  u += term(Param::main_cos, Param::main_sin, Param::main_damping, Param::main_omega);
+  if (overtone_) u += term(Param::over_cos, Param::over_sin, Param::over_damping, Param::over_omega);
+  return u;
+}
+
+ParamVector FitModel::convert(const FitModel& from, const ParamVector& x) const {
+  ParamVector out = ParamVector::Zero(size_);
+  for (int p = 0; p < kMaxParams; ++p) {
+    const auto param = static_cast<Param>(p);
+    if (has(param) && from.has(param)) out[index(param)] = x[from.index(param)];
+  }
+  return out;
+}
+
+namespace {
+
+DampedCosine to_damped_cosine(double a1, double a2, double lam, double w) {
+  DampedCosine d;
+  d.amplitude_incr = std::hypot(a1, a2);
+  double phi = std::atan2(-a2, a1);  // a1 = A cos phi, a2 = -A sin phi (42)
+  if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+  d.phase_rad = phi;
+  d.damping_per_s = lam;
+  d.omega_rad_s = w;
+  return d;
+}
+
+}  // namespace
+
+OscillationModel FitModel::to_oscillation_model(const ParamVector& x) const {
+  OscillationModel m;
+  m.mean_incr = x[index(Param::mean)];
+  m.drift_incr_per_s = drift_ ? x[index(Param::drift)] : 0.0;
+  m.main = to_damped_cosine(x[index(Param::main_cos)], x[index(Param::main_sin)], x[index(Param::main_damping)],
+                            x[index(Param::main_omega)]);
+  if (overtone_) {
+    m.overtone = to_damped_cosine(x[index(Param::over_cos)], x[index(Param::over_sin)], x[index(Param::over_damping)],
+                                  x[index(Param::over_omega)]);
+  }
+  return m;
+}
+
+}  // namespace gyrod::core::fit
