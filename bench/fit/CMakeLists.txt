@@ -1,1 +1,8 @@
-# benchmarks for fit
+# Benchmarks of the oscillation fitter (issue 4): accuracy by Monte Carlo, and speed.
+add_executable(bench_fit_monte_carlo fit_monte_carlo_bench.cpp)
+gyrod_target_defaults(bench_fit_monte_carlo)
+target_link_libraries(bench_fit_monte_carlo PRIVATE gyrod_core Threads::Threads)
+
+add_executable(bench_fit_speed fit_speed_bench.cpp)
+gyrod_target_defaults(bench_fit_speed)
+target_link_libraries(bench_fit_speed PRIVATE gyrod_core)

@@ -12,5 +12,8 @@ target_sources(gyrod_core PRIVATE
   overtone_search.cpp
   estimate_report.cpp
   batch_fit.cpp
+  time_to_target.cpp
+  incremental_fitter.cpp
   synthetic_series.cpp
+  cramer_rao.cpp
 )

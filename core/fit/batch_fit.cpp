@@ -221,6 +221,8 @@ BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_
   solved.samples_rejected = stage.rejected;
   solved.samples_invalid = invalid;
   solved.span_s = span;
+  solved.bias = least_squares_bias(out.model, WeightedSamples{t, u, stage.weight}, stage.x, stage.covariance,
+                                   stage.noise_sigma * stage.noise_sigma);
   report(solved, config, out.estimate);
   return out;
 }

@@ -31,6 +31,9 @@ class BinMeans {
   [[nodiscard]] int size() const { return static_cast<int>(bins_.size()); }  ///< up to the last filled bin
   [[nodiscard]] const Bin& operator[](int k) const { return bins_[static_cast<std::size_t>(k)]; }
   [[nodiscard]] double bin_s() const { return bin_s_; }
+  [[nodiscard]] std::int64_t bytes_allocated() const {
+    return static_cast<std::int64_t>(bins_.capacity() * sizeof(Bin));
+  }
   /// Nominal centre of bin k: bins are evenly spaced by bin_s().
   [[nodiscard]] double centre_s(int k) const { return origin_s_ + (k + 0.5) * bin_s_ - offset_s_; }
 

@@ -118,6 +118,17 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out, con
                   limits.min_amplitude_snr);
     return;
   }
+  if (!fit.bias) {
+    set_criterion(out, "acquiring: the bias of the short span is not estimated yet");
+    return;
+  }
+  const double bias_b = (*fit.bias)[ib] / b.sigma;
+  const double bias_w = (*fit.bias)[iw] / sigma_of(c, iw);
+  if (!(std::abs(bias_b) <= limits.max_bias_fraction && std::abs(bias_w) <= limits.max_bias_fraction)) {
+    set_criterion(out, "acquiring: span too short: least-squares bias %.2g sigma_b, %.2g sigma_w > %.2g", bias_b,
+                  bias_w, limits.max_bias_fraction);
+    return;
+  }
   if (!(b.sigma <= limits.max_mean_sigma_fraction * amp.value)) {
     set_criterion(out, "acquiring: mean not determined yet: sigma_b = %.2g incr > %.2g A", b.sigma,
                   limits.max_mean_sigma_fraction);

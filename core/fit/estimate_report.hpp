@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 
 #include "core/fit/fit_config.hpp"
 #include "core/fit/fit_estimate.hpp"
@@ -21,6 +22,9 @@ struct DeterminationLimits {
   double min_amplitude_snr = 5.0;        ///< A / sigma_A
   double max_mean_sigma_fraction = 0.1;  ///< sigma_b / A
   double min_overtone_snr = 3.0;         ///< A2 / sigma_A2 for the overtone to be reported
+  /// |Box bias| / sigma of b and of w: above it the estimate is still ruled by the
+  /// nonlinearity of a short span (biased by more than a quarter sigma).
+  double max_bias_fraction = 0.25;
 };
 
 struct SolvedFit {
@@ -33,6 +37,8 @@ struct SolvedFit {
   std::int64_t samples_invalid = 0;
   double span_s = 0.0;
   bool settled = true;  ///< the solver has converged (not mid-way in a damped search)
+  /// Box's (1971) second-order estimate of the least-squares bias of x; nullopt: unknown.
+  std::optional<ParamVector> bias;
 };
 
 /// Standard deviation of A and phi from the covariance of (a1, a2).

@@ -64,6 +64,22 @@ double FitModel::value_and_gradient(const ParamVector& x, double t_s, double* ro
   return u;
 }
 
+double FitModel::curvature_trace(const ParamMatrix& c, const double* row, double t_s) const {
+  // With f = e^{lam t}(a1 cos wt + a2 sin wt) and g = e^{lam t}(a2 cos wt - a1 sin wt):
+  // f_ll = t^2 f, f_ww = -t^2 f, f_lw = t^2 g, f_a1l = t e c, f_a2l = t e s,
+  // f_a1w = -t e s, f_a2w = t e c; the row holds e c, e s, t f, t g.
+  const int ic = index(Param::main_cos);
+  const int is = index(Param::main_sin);
+  const int il = index(Param::main_damping);
+  const int iw = index(Param::main_omega);
+  const double ec = row[ic];
+  const double es = row[is];
+  const double tf = row[il];
+  const double tg = row[iw];
+  return t_s * (tf * (c(il, il) - c(iw, iw)) + 2.0 * tg * c(il, iw) +
+                2.0 * (ec * (c(ic, il) + c(is, iw)) + es * (c(is, il) - c(ic, iw))));
+}
+
 ParamVector FitModel::convert(const FitModel& from, const ParamVector& x) const {
   ParamVector out = ParamVector::Zero(size_);
   for (int p = 0; p < kMaxParams; ++p) {

@@ -50,6 +50,11 @@ class FitModel {
   /// u(t) and the Jacobian row du/dx at t (size() entries written to `row`).
   double value_and_gradient(const ParamVector& x, double t_s, double* row) const;
 
+  /// tr(C d2u/dx2) at t, for Box's second-order bias of least squares (the nonlinearity
+  /// of the main term only: w and lam). `row` is the Jacobian row at t from
+  /// value_and_gradient, which holds every factor needed.
+  [[nodiscard]] double curvature_trace(const ParamMatrix& c, const double* row, double t_s) const;
+
   /// x of this model holding the parameters `x` of model `from`; parameters `from`
   /// lacks are zero.
   [[nodiscard]] ParamVector convert(const FitModel& from, const ParamVector& x) const;

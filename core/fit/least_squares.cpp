@@ -139,4 +139,19 @@ DataNormalMatrix data_normal_matrix(const FitModel& model, const WeightedSamples
   return out;
 }
 
+ParamVector least_squares_bias(const FitModel& model, const WeightedSamples& data, const ParamVector& x,
+                               const ParamMatrix& covariance, double noise_variance) {
+  const int p = model.size();
+  ParamVector sum = ParamVector::Zero(p);
+  std::array<double, kMaxParams> row{};
+  for (std::size_t i = 0; i < data.t_s.size(); ++i) {
+    const double w = data.weight.empty() ? 1.0 : data.weight[i];
+    if (w == 0.0) continue;
+    (void)model.value_and_gradient(x, data.t_s[i], row.data());
+    const double d = model.curvature_trace(covariance, row.data(), data.t_s[i]);
+    for (int k = 0; k < p; ++k) sum[k] += w * d * row[static_cast<std::size_t>(k)];
+  }
+  return -0.5 / noise_variance * (covariance * sum);
+}
+
 }  // namespace gyrod::core::fit

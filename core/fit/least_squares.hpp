@@ -58,4 +58,9 @@ struct DataNormalMatrix {
 [[nodiscard]] DataNormalMatrix data_normal_matrix(const FitModel& model, const WeightedSamples& data,
                                                   const ParamVector& x);
 
+/// Box's (1971) second-order bias of the weighted least-squares estimate at x:
+/// -1/2 (C / s^2) sum w J tr(C H_i), C the covariance, s^2 the noise variance.
+[[nodiscard]] ParamVector least_squares_bias(const FitModel& model, const WeightedSamples& data, const ParamVector& x,
+                                             const ParamMatrix& covariance, double noise_variance);
+
 }  // namespace gyrod::core::fit

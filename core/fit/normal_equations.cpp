@@ -27,7 +27,7 @@ void NormalEquations::add(const double* jacobian_row, double residual_incr, doub
   if (++pending_ == kBlock) flush();
 }
 
-void NormalEquations::flush() {
+void NormalEquations::flush() const {
   if (pending_ == 0) return;
   const auto rows = rows_.topLeftCorner(pending_, size_);
   hessian_.noalias() += rows.transpose() * rows;

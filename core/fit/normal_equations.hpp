@@ -27,11 +27,11 @@ class NormalEquations {
 
   [[nodiscard]] int size() const { return size_; }
   /// H and g including every sample added so far.
-  [[nodiscard]] const ParamMatrix& hessian() {
+  [[nodiscard]] const ParamMatrix& hessian() const {
     flush();
     return hessian_;
   }
-  [[nodiscard]] const ParamVector& gradient() {
+  [[nodiscard]] const ParamVector& gradient() const {
     flush();
     return gradient_;
   }
@@ -43,11 +43,12 @@ class NormalEquations {
 
  private:
   static constexpr int kBlock = 64;
-  void flush();
+  /// Folds the pending rows into H and g: a cache flush, hence const.
+  void flush() const;
 
   int size_ = 0;
-  ParamMatrix hessian_;
-  ParamVector gradient_;
+  mutable ParamMatrix hessian_;
+  mutable ParamVector gradient_;
   double square_sum_ = 0.0;
   double loss_sum_ = 0.0;
   double weight_sum_ = 0.0;
@@ -57,7 +58,7 @@ class NormalEquations {
   // Pending rows, scaled by sqrt(w), and the scaled residuals.
   Eigen::Matrix<double, kBlock, kMaxParams> rows_;
   Eigen::Matrix<double, kBlock, 1> residuals_;
-  int pending_ = 0;
+  mutable int pending_ = 0;
 };
 
 }  // namespace gyrod::core::fit

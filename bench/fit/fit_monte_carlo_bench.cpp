@@ -1,0 +1,327 @@
+// Monte Carlo of the oscillation fitter (issue 4) on simulated series of the paper's gyro
+// set (Table 2): bias, scatter against the Cramer-Rao bound, calibration of the reported
+// sigma, honesty of the running sigma_b during the first periods, and the time until the
+// running mean stays within +-1e-3 incr (with and without priors). Prints every figure.
+//
+//   bench_fit_monte_carlo [--runs 400] [--time-runs 200] [--threads 2] [--seed 1]
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/fit/batch_fit.hpp"
+#include "core/fit/cramer_rao.hpp"
+#include "core/fit/incremental_fitter.hpp"
+#include "core/fit/synthetic_series.hpp"
+
+namespace {
+
+using gyrod::core::OscillationModel;
+using namespace gyrod::core::fit;
+
+struct Options {
+  int runs = 400;
+  int time_runs = 200;
+  int threads = 2;
+  std::uint64_t seed = 1;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i];
+    const long v = std::strtol(argv[i + 1], nullptr, 10);
+    if (k == "--runs")
+      o.runs = static_cast<int>(v);
+    else if (k == "--time-runs")
+      o.time_runs = static_cast<int>(v);
+    else if (k == "--threads")
+      o.threads = static_cast<int>(v);
+    else if (k == "--seed")
+      o.seed = static_cast<std::uint64_t>(v);
+    else {
+      std::fprintf(stderr, "unknown option %s (use --runs N --time-runs N --threads N --seed N)\n", k.c_str());
+      std::exit(2);
+    }
+  }
+  return o;
+}
+
+template <typename F>
+void parallel_for(int n, int threads, F&& body) {
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int k = 0; k < std::max(1, threads); ++k) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < n; i = next++) body(i);
+    });
+  }
+  for (auto& t : pool) t.join();
+}
+
+struct Stats {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(s.sd / std::max<double>(1.0, static_cast<double>(v.size()) - 1.0));
+  return s;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+// ---- 1. accuracy at the end of a 900 s run -------------------------------------------
+
+struct EndResult {
+  double b_sum, sb_sum, w_sum, sw_sum;  // final summary
+  double b_run, sb_run, w_run, sw_run;  // running estimate at the last frame
+  double b_bat, sb_bat, w_bat, sw_bat;  // batch fit
+  double crb_b, crb_w;
+  bool ok;
+};
+
+const std::vector<double> kCheckpointsP = {0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.75, 1.0, 1.5};
+
+struct Checkpoint {
+  bool reported = false;
+  double z = 0.0;
+  double sigma = 0.0;
+};
+
+void print_row(const char* name, const std::vector<double>& est, const std::vector<double>& sig, double truth,
+               double crb) {
+  std::vector<double> err(est.size());
+  std::vector<double> z(est.size());
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    err[i] = est[i] - truth;
+    z[i] = err[i] / sig[i];
+  }
+  const Stats e = stats(err);
+  const Stats s = stats(sig);
+  const Stats zs = stats(z);
+  const double n = static_cast<double>(est.size());
+  std::printf(
+      "  %-22s bias %+.3f sigma (+-%.3f)  SD %.3e = %.3f CRB  mean reported sigma %.3e = %.3f CRB  "
+      "SD(z) %.3f\n",
+      name, e.mean / e.sd, 1.0 / std::sqrt(n), e.sd, e.sd / crb, s.mean, s.mean / crb, zs.sd);
+}
+
+void accuracy(const Options& o) {
+  const OscillationModel truth = OscillationModel::paper_gyro();
+  std::vector<EndResult> res(static_cast<std::size_t>(o.runs));
+  std::vector<std::vector<Checkpoint>> cps(static_cast<std::size_t>(o.runs));
+  const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
+  parallel_for(o.runs, o.threads, [&](int i) {
+    SeriesSpec spec;
+    spec.seed = o.seed * 1000003 + static_cast<std::uint64_t>(i);
+    spec.noise_incr = 0.02;
+    const Series s = make_series(spec);
+    const FitConfig cfg = FitConfig::defaults_for(MeasurementKind::gyro);
+    IncrementalFitter f(cfg);
+    std::vector<Checkpoint> cp(kCheckpointsP.size());
+    std::size_t next_cp = 0;
+    for (std::size_t k = 0; k < s.t_s.size(); ++k) {
+      f.add_sample(s.t_s[k], s.u_incr[k]);
+      while (next_cp < kCheckpointsP.size() && s.t_s[k] >= kCheckpointsP[next_cp] * period) {
+        const auto& e = f.estimate();
+        if (e.mean_incr)
+          cp[next_cp] = {true, (e.mean_incr->value - truth.mean_incr) / e.mean_incr->sigma, e.mean_incr->sigma};
+        ++next_cp;
+      }
+    }
+    EndResult r{};
+    const FitEstimate run = f.estimate();
+    const FitEstimate sum = f.final_summary();
+    const BatchFitResult bat = fit_batch(s.t_s, s.u_incr, cfg);
+    r.ok = run.mean_incr && sum.mean_incr && bat.estimate.mean_incr && run.omega_rad_s && sum.omega_rad_s &&
+           bat.estimate.omega_rad_s;
+    if (r.ok) {
+      r.b_run = run.mean_incr->value, r.sb_run = run.mean_incr->sigma;
+      r.w_run = run.omega_rad_s->value, r.sw_run = run.omega_rad_s->sigma;
+      r.b_sum = sum.mean_incr->value, r.sb_sum = sum.mean_incr->sigma;
+      r.w_sum = sum.omega_rad_s->value, r.sw_sum = sum.omega_rad_s->sigma;
+      r.b_bat = bat.estimate.mean_incr->value, r.sb_bat = bat.estimate.mean_incr->sigma;
+      r.w_bat = bat.estimate.omega_rad_s->value, r.sw_bat = bat.estimate.omega_rad_s->sigma;
+      const auto crb = cramer_rao_bound(truth, s.t_s, spec.noise_incr, cfg);
+      r.ok = crb.has_value();
+      if (crb) {
+        r.crb_b = crb->sigma_mean_incr;
+        r.crb_w = crb->sigma_omega_rad_s;
+      }
+    }
+    res[static_cast<std::size_t>(i)] = r;
+    cps[static_cast<std::size_t>(i)] = cp;
+  });
+  std::vector<double> b_sum, sb_sum, w_sum, sw_sum, b_run, sb_run, w_run, sw_run, b_bat, sb_bat, w_bat, sw_bat;
+  double crb_b2 = 0.0;
+  double crb_w2 = 0.0;
+  double max_run_vs_batch = 0.0;
+  double max_sum_vs_batch = 0.0;
+  int failed = 0;
+  for (const auto& r : res) {
+    if (!r.ok) {
+      ++failed;
+      continue;
+    }
+    b_sum.push_back(r.b_sum), sb_sum.push_back(r.sb_sum), w_sum.push_back(r.w_sum), sw_sum.push_back(r.sw_sum);
+    b_run.push_back(r.b_run), sb_run.push_back(r.sb_run), w_run.push_back(r.w_run), sw_run.push_back(r.sw_run);
+    b_bat.push_back(r.b_bat), sb_bat.push_back(r.sb_bat), w_bat.push_back(r.w_bat), sw_bat.push_back(r.sw_bat);
+    crb_b2 += r.crb_b * r.crb_b;
+    crb_w2 += r.crb_w * r.crb_w;
+    max_run_vs_batch =
+        std::max({max_run_vs_batch, std::abs(r.b_run - r.b_bat) / r.sb_bat, std::abs(r.w_run - r.w_bat) / r.sw_bat});
+    max_sum_vs_batch =
+        std::max({max_sum_vs_batch, std::abs(r.b_sum - r.b_bat) / r.sb_bat, std::abs(r.w_sum - r.w_bat) / r.sw_bat});
+  }
+  const double n_ok = static_cast<double>(b_sum.size());
+  const double crb_b = std::sqrt(crb_b2 / n_ok);
+  const double crb_w = std::sqrt(crb_w2 / n_ok);
+  std::printf(
+      "\n== 1. paper gyro set (Table 2), 900 s at 25 Hz, jitter 2 ms, 1 %% lost frames, readout noise "
+      "0.02 incr: %d runs (%d without a determined fit) ==\n",
+      o.runs, failed);
+  std::printf(
+      "  Cramer-Rao bounds (model as fitted, at the true parameters, each run's timestamps; RMS over runs):\n"
+      "    sigma_b >= %.4e incr    sigma_w >= %.4e rad/s\n",
+      crb_b, crb_w);
+  std::printf(
+      "  targets: |bias| <= 0.1 sigma; SD <= 1.1 CRB; SD(z) in [0.9, 1.1], z = (estimate - truth) / reported "
+      "sigma\n");
+  print_row("b  final summary", b_sum, sb_sum, truth.mean_incr, crb_b);
+  print_row("w  final summary", w_sum, sw_sum, truth.main.omega_rad_s, crb_w);
+  print_row("b  running, last frame", b_run, sb_run, truth.mean_incr, crb_b);
+  print_row("w  running, last frame", w_run, sw_run, truth.main.omega_rad_s, crb_w);
+  print_row("b  batch fit", b_bat, sb_bat, truth.mean_incr, crb_b);
+  print_row("w  batch fit", w_bat, sw_bat, truth.main.omega_rad_s, crb_w);
+  std::printf("  running (last frame) vs batch: max |diff| %.4f sigma; final summary vs batch: max |diff| %.2e sigma\n",
+              max_run_vs_batch, max_sum_vs_batch);
+
+  std::printf("\n== 2. honesty of the running mean during the first periods (same runs) ==\n");
+  std::printf(
+      "  t/P    reported   SD(z)   |z|>3    |z|>5    median sigma_b   (z = (b - truth) / sigma_b, when "
+      "reported)\n");
+  for (std::size_t c = 0; c < kCheckpointsP.size(); ++c) {
+    std::vector<double> z;
+    std::vector<double> sig;
+    int over3 = 0;
+    int over5 = 0;
+    for (const auto& cp : cps) {
+      if (!cp[c].reported) continue;
+      z.push_back(cp[c].z);
+      sig.push_back(cp[c].sigma);
+      over3 += std::abs(cp[c].z) > 3 ? 1 : 0;
+      over5 += std::abs(cp[c].z) > 5 ? 1 : 0;
+    }
+    const double n = std::max<double>(1.0, static_cast<double>(z.size()));
+    std::printf("  %.2f   %5.1f %%   %6.3f  %5.1f %%  %5.1f %%   %.3e\n", kCheckpointsP[c],
+                100.0 * static_cast<double>(z.size()) / o.runs, stats(z).sd, 100.0 * over3 / n, 100.0 * over5 / n,
+                quantile(sig, 0.5));
+  }
+}
+
+// ---- 2. time to +-1e-3 incr ------------------------------------------------------------
+
+double time_to_band(const Series& s, const FitConfig& cfg, double truth_b, double band) {
+  IncrementalFitter f(cfg);
+  double settled_at = 0.0;
+  for (std::size_t k = 0; k < s.t_s.size(); ++k) {
+    f.add_sample(s.t_s[k], s.u_incr[k]);
+    const auto& m = f.estimate().mean_incr;
+    if (!m || std::abs(m->value - truth_b) >= band) {
+      settled_at = k + 1 < s.t_s.size() ? s.t_s[k + 1] : INFINITY;
+    }
+  }
+  return settled_at;
+}
+
+void time_to(const Options& o, bool priors, double prior_sigma) {
+  const OscillationModel truth = OscillationModel::paper_gyro();
+  const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
+  std::vector<double> times(static_cast<std::size_t>(o.time_runs));
+  parallel_for(o.time_runs, o.threads, [&](int i) {
+    SeriesSpec spec;
+    spec.seed = o.seed * 7919 + 500000 + static_cast<std::uint64_t>(i);
+    spec.noise_incr = 0.002;
+    const Series s = make_series(spec);
+    FitConfig cfg = FitConfig::defaults_for(MeasurementKind::gyro);
+    if (priors) {
+      // An earlier measurement's values scatter about the truth by their sigma.
+      std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
+      std::normal_distribution<double> g(0.0, 1.0);
+      cfg.omega_prior_rad_s = Prior{truth.main.omega_rad_s + prior_sigma * g(rng), prior_sigma};
+      cfg.damping_prior_per_s = Prior{truth.main.damping_per_s + prior_sigma * g(rng), prior_sigma};
+    }
+    times[static_cast<std::size_t>(i)] = time_to_band(s, cfg, truth.mean_incr, 1e-3);
+  });
+  const double t95 = quantile(times, 0.95);
+  const double t50 = quantile(times, 0.5);
+  const double worst = *std::max_element(times.begin(), times.end());
+  std::printf("  %-44s 95 %% of runs: %.0f s = %.3f period   (median %.3f, worst %.3f period)\n",
+              priors ? (std::string("priors w, lam with sigma ") + std::to_string(prior_sigma).substr(0, 8)).c_str()
+                     : "no priors",
+              t95, t95 / period, t50 / period, worst / period);
+}
+
+void crb_limit(bool priors, double prior_sigma) {
+  // The earliest time at which even an efficient estimator has P(|b - truth| < 1e-3) >= 95 %
+  // at that single instant: 1.96 CRB_b(t) = 1e-3.
+  const OscillationModel truth = OscillationModel::paper_gyro();
+  const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
+  FitConfig cfg = FitConfig::defaults_for(MeasurementKind::gyro);
+  if (priors) {
+    cfg.omega_prior_rad_s = Prior{truth.main.omega_rad_s, prior_sigma};
+    cfg.damping_prior_per_s = Prior{truth.main.damping_per_s, prior_sigma};
+  }
+  for (double f = 0.05; f < 1.0; f += 0.005) {
+    std::vector<double> t;
+    for (double x = 0.0; x <= f * period; x += 0.04) t.push_back(x);
+    const auto crb = cramer_rao_bound(truth, t, 0.002, cfg);
+    if (crb && 1.96 * crb->sigma_mean_incr <= 1e-3) {
+      std::printf("  %-44s Cramer-Rao limit: 1.96 CRB_b = 1e-3 at %.3f period (%.0f s)\n",
+                  priors ? "  (same priors)" : "  (no priors)", f, f * period);
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::printf("bench_fit_monte_carlo: %d accuracy runs, %d time-to-band runs per case, %d threads, seed %llu\n", o.runs,
+              o.time_runs, o.threads, static_cast<unsigned long long>(o.seed));
+  accuracy(o);
+  std::printf(
+      "\n== 3. time until the running mean stays within +-1e-3 incr to the end (900 s runs, readout noise "
+      "0.002 incr, %d runs each) ==\n",
+      o.time_runs);
+  std::printf("  targets: <= 0.7 period without priors, <= 0.5 period with priors (sigma 1e-6 rad/s, 1e-6 1/s)\n");
+  time_to(o, false, 0.0);
+  crb_limit(false, 0.0);
+  time_to(o, true, 1e-6);
+  crb_limit(true, 1e-6);
+  time_to(o, true, 1e-7);
+  crb_limit(true, 1e-7);
+  return 0;
+}

@@ -1,0 +1,392 @@
+#include "core/fit/incremental_fitter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/fit/estimate_report.hpp"
+#include "core/fit/normal_solve.hpp"
+#include "core/fit/overtone_search.hpp"
+#include "core/fit/time_to_target.hpp"
+
+namespace gyrod::core::fit {
+
+namespace {
+
+constexpr std::int64_t kMinSamples = 33;  // 32 intervals give the frame interval
+constexpr int kMaxPassesPerFrame = 8;
+constexpr std::int64_t kOvertoneWindow = 16384;
+constexpr std::int64_t kFirstOvertoneSearch = 1024;
+constexpr std::int64_t kPredictEvery = 25;
+constexpr double kSettledDamping = 1e-8;
+constexpr std::int64_t kSearchBudget = 4096;
+
+std::int64_t reserve_for(const FitConfig& c) {
+  validate(c);  // before anything is allocated
+  return static_cast<std::int64_t>(std::ceil(c.expected_duration_s * c.expected_frame_rate_hz)) + 1;
+}
+
+}  // namespace
+
+IncrementalFitter::IncrementalFitter(const FitConfig& config) : config_(config), store_(reserve_for(config)) {
+  overtone_t_s_.reserve(kOvertoneWindow);
+  overtone_r_incr_.reserve(kOvertoneWindow);
+  clear_to_acquiring(estimate_, 0, 0, 0.0);
+  set_criterion(estimate_, "acquiring: no samples yet");
+}
+
+SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr) {
+  if (!std::isfinite(t_s) || !std::isfinite(position_incr)) {
+    estimate_.samples_invalid = ++invalid_;
+    return SampleOutcome::not_finite;
+  }
+  const std::int64_t n = store_.size();
+  if (n > 0 && !(t_s > last_t_s_)) {
+    estimate_.samples_invalid = ++invalid_;
+    return SampleOutcome::time_not_increasing;
+  }
+  if (n == 0) {
+    first_t_s_ = t_s;
+  } else if (intervals_seen_ < static_cast<int>(first_intervals_s_.size())) {
+    first_intervals_s_[static_cast<std::size_t>(intervals_seen_++)] = t_s - last_t_s_;
+  }
+  last_t_s_ = t_s;
+  store_.push(t_s, position_incr);
+
+  if (bins_ready_) {
+    bins_.add(t_s, position_incr);
+  } else if (intervals_seen_ == static_cast<int>(first_intervals_s_.size())) {
+    // The frame interval from the first samples' median interval (robust to a lost frame).
+    std::array<double, 32> sorted = first_intervals_s_;
+    std::nth_element(sorted.begin(), sorted.begin() + 16, sorted.end());
+    frame_interval_s_ = sorted[16];
+    bins_.reset(start_bin_length_s(config_.nominal_period_s, frame_interval_s_), first_t_s_);
+    for (std::int64_t i = 0; i <= n; ++i) bins_.add(store_.t(i), store_.u(i));
+    bins_ready_ = true;
+  }
+
+  if (have_active_) add_to_pass(active(), n, false);
+  if (!have_active_ && !background().running) try_start();
+  // While the fit searches (early, or after a jump), passes run at up to kSearchBudget
+  // samples per frame, so a Gauss-Newton iteration completes within a frame or a few;
+  // once settled, at the configured rate.
+  const bool searching = !solved_ || mu_ > 0.0 || step_chi2_ > 1.0 || estimate_.state == FitState::acquiring;
+  run_background(searching ? std::max<std::int64_t>(kSearchBudget, config_.relinearisation_samples_per_frame)
+                           : config_.relinearisation_samples_per_frame);
+  if (have_active_ && !solve_active()) reset_fit();
+  maybe_find_overtone();
+  update_report();
+  return SampleOutcome::accepted;
+}
+
+void IncrementalFitter::add_to_pass(Pass& pass, std::int64_t i, bool with_compare) {
+  std::array<double, kMaxParams> row;
+  const double t = store_.t(i);
+  const double r = store_.u(i) - pass.model.value_and_gradient(pass.x0, t, row.data());
+  const auto v = pass.loss(r);
+  if (v.rejected) {
+    pass.sums.add_rejected(v.loss);
+    store_.set_flag(i, SampleFlag::rejected);
+  } else {
+    pass.sums.add(row.data(), r, v.weight, v.loss);
+    store_.set_flag(i, v.weight < 1.0 ? SampleFlag::downweighted : SampleFlag::used);
+  }
+  pass.scale.add(std::abs(r));
+  if (with_compare) pass.compare_cost += pass.compare(r).loss;
+  if (pass.with_bias && !v.rejected) {
+    const double d = pass.model.curvature_trace(pass.bias_covariance, row.data(), t);
+    for (int k = 0; k < pass.model.size(); ++k) pass.bias_sum[k] += v.weight * d * row[static_cast<std::size_t>(k)];
+  }
+}
+
+void IncrementalFitter::start_pass(Pass& pass, const FitModel& model, const ParamVector& x0) {
+  pass.model = model;
+  pass.x0 = x0;
+  const Pass& act = active();
+  const bool same =
+      have_active_ && act.model.has_drift() == model.has_drift() && act.model.has_overtone() == model.has_overtone();
+  // Robust weights from the residual scale of the previous pass; plain least squares
+  // for the very first pass (no scale known yet).
+  const double scale = have_active_ ? act.scale.robust_sigma_incr() : 0.0;
+  pass.loss = RobustLossFunction(config_.loss, config_.huber_k, config_.reject_k, scale);
+  pass.compare = same ? act.loss : RobustLossFunction();
+  pass.comparable = same;
+  pass.sums.reset(model.size());
+  pass.compare_cost = 0.0;
+  pass.scale.clear();
+  pass.cursor = 0;
+  pass.running = true;
+  pass.with_bias = same && solved_;
+  if (pass.with_bias) pass.bias_covariance = covariance_;
+  pass.bias_sum.setZero(model.size());
+}
+
+void IncrementalFitter::run_background(std::int64_t budget) {
+  int finished = 0;
+  while (budget > 0 && background().running) {
+    Pass& bg = background();
+    const std::int64_t todo = std::min(budget, store_.size() - bg.cursor);
+    for (std::int64_t k = 0; k < todo; ++k) add_to_pass(bg, bg.cursor++, bg.comparable);
+    budget -= todo;
+    if (bg.cursor == store_.size()) {
+      finish_background(true);
+      if (++finished >= kMaxPassesPerFrame) break;
+    }
+  }
+}
+
+void IncrementalFitter::finish_background(bool start_next) {
+  Pass& bg = background();
+  bg.running = false;
+  bool accept = true;
+  if (have_active_ && bg.comparable) {
+    // Levenberg-Marquardt gain ratio on exact costs: both passes now cover the same
+    // samples, and bg's compare_cost uses the active pass's loss function.
+    Pass& act = active();
+    const ParamVector delta = bg.x0 - act.x0;
+    const double s2 = noise_variance();
+    const ParamMatrix& h = act.sums.hessian();
+    const ParamVector& g = act.sums.gradient();
+    const double prior_change = 0.5 * (priors_.chi_square(act.x0) - priors_.chi_square(bg.x0));
+    const double predicted = (g.dot(delta) - 0.5 * delta.dot(h * delta)) / s2 + prior_change;
+    const double actual = (act.sums.loss_sum() - bg.compare_cost) / s2 + prior_change;
+    // Below ~1e-6 in chi-square units the step is immaterial: accept (no change).
+    if (predicted > 1e-6) {
+      const double rho = actual / predicted;
+      accept = rho > 1e-3;
+      // Pure Gauss-Newton while steps succeed: early on the scaled information has
+      // eigenvalues far below 1e-3 (b, A and w nearly collinear), and any damping
+      // would hold the estimate back along them.
+      if (accept) {
+        mu_ = rho > 0.75 ? mu_ / 10.0 : mu_ * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        if (mu_ < 1e-9) mu_ = 0.0;
+        nu_ = 2.0;
+      } else {
+        mu_ = std::max(mu_, 1e-6) * nu_;
+        nu_ *= 2.0;
+      }
+    } else if (actual < -1e-3) {
+      accept = false;  // the quadratic model predicted nothing, yet the cost rose
+    }
+  }
+  if (accept) {
+    active_ = 1 - active_;
+    have_active_ = true;
+    priors_ = PriorRows::from_config(active().model, config_);
+  }
+  if (mu_ > 1e12) {  // the search is stuck: start over from new start values
+    reset_fit();
+    return;
+  }
+  if (!start_next) return;
+  if (!solve_active()) {
+    reset_fit();
+    return;
+  }
+  start_pass(background(), active().model, solved_ ? x_est_ : active().x0);
+}
+
+double IncrementalFitter::noise_variance() const {
+  const Pass& act = active();
+  const std::int64_t d = dof();
+  if (d <= 0) return 1.0;
+  // Weighted residual sum at the current estimate, from the quadratic model of the sums.
+  double s = act.sums.weighted_square_sum();
+  if (solved_ && step_.size() == act.model.size()) {
+    s += -2.0 * step_.dot(act.sums.gradient()) + step_.dot(act.sums.hessian() * step_);
+  }
+  s = std::max(s, 1e-6 * act.sums.weighted_square_sum());
+  return std::max(s / static_cast<double>(d), 1e-300);
+}
+
+std::int64_t IncrementalFitter::dof() const {
+  return active().sums.used() - active().model.size();
+}
+
+bool IncrementalFitter::solve_active() {
+  Pass& act = active();
+  const int p = act.model.size();
+  if (dof() <= 0) {
+    solved_ = false;
+    return true;
+  }
+  // The previous estimate, relative to this pass's x0 (the pass may have changed), gives
+  // the residual variance at the estimate; without one, at x0.
+  const bool previous = solved_ && x_est_.size() == p;
+  step_ = previous ? ParamVector(x_est_ - act.x0) : ParamVector(ParamVector::Zero(p));
+  solved_ = previous;
+  const double s2 = noise_variance();
+  ParamMatrix information = act.sums.hessian() / s2;
+  ParamVector rhs = act.sums.gradient() / s2;
+  priors_.add_information(information);
+  for (int k = 0; k < priors_.count; ++k) {
+    const auto& r = priors_.rows[static_cast<std::size_t>(k)];
+    rhs[r.index] += (r.mean - act.x0[r.index]) / (r.sigma * r.sigma);
+  }
+  ParamVector step;
+  if (!solve_normal_equations(information, rhs, mu_, step, &covariance_)) {
+    solved_ = false;
+    return true;  // not determined yet; more data will tell
+  }
+  step_ = step;
+  x_est_ = act.x0 + step_;
+  solved_ = true;
+  step_chi2_ = step_.dot(information * step_);
+  if (act.with_bias) {
+    bias_ = ParamVector(-0.5 / s2 * (covariance_ * act.bias_sum));
+  } else {
+    bias_.reset();
+  }
+  const double w = x_est_[act.model.index(Param::main_omega)];
+  const double lam = x_est_[act.model.index(Param::main_damping)];
+  const double nyquist = std::numbers::pi / std::max(frame_interval_s_, 1e-6);
+  const bool sane = x_est_.allFinite() && w > 0.0 && w < nyquist && std::abs(lam) < w;
+  if (!sane) solved_ = false;
+  return sane;
+}
+
+void IncrementalFitter::reset_fit() {
+  have_active_ = false;
+  passes_[0].running = false;
+  passes_[1].running = false;
+  solved_ = false;
+  mu_ = 0.0;
+  nu_ = 2.0;
+  step_chi2_ = 0.0;
+  predicted_time_s_.reset();
+  // Retry once more bins have arrived.
+  bins_at_last_try_ = bins_.size();
+  bin_s_at_last_try_ = bins_.bin_s();
+}
+
+void IncrementalFitter::try_start() {
+  if (!bins_ready_ || store_.size() < kMinSamples) return;
+  if (bins_.bin_s() != bin_s_at_last_try_) bins_at_last_try_ = 0;  // the bins merged
+  // Retry when the bins have grown by 10 %: bounded work while the data do not swing.
+  const int wanted = std::max(bins_at_last_try_ + 1, static_cast<int>(std::ceil(1.1 * bins_at_last_try_)));
+  if (bins_.size() < wanted) return;
+  bins_at_last_try_ = bins_.size();
+  bin_s_at_last_try_ = bins_.bin_s();
+  const FitModel model(config_.fit_drift, false);
+  const auto x = start_values(bins_, model, config_, &start_failure_);
+  if (!x) return;
+  mu_ = 0.0;
+  nu_ = 2.0;
+  solved_ = false;
+  priors_ = PriorRows::from_config(model, config_);
+  start_pass(background(), model, *x);
+}
+
+void IncrementalFitter::maybe_find_overtone() {
+  if (!config_.fit_overtone || !have_active_ || !solved_ || active().model.has_overtone()) return;
+  if (estimate_.state == FitState::acquiring) return;  // the main oscillation comes first
+  const std::int64_t n = store_.size();
+  if (n < std::max(next_overtone_search_, kFirstOvertoneSearch)) return;
+  next_overtone_search_ = 2 * n;  // geometric: bounded total work if there is none
+  const std::int64_t first = std::max<std::int64_t>(0, n - kOvertoneWindow);
+  overtone_t_s_.clear();
+  overtone_r_incr_.clear();
+  const FitModel& m = active().model;
+  for (std::int64_t i = first; i < n; ++i) {
+    overtone_t_s_.push_back(store_.t(i));
+    overtone_r_incr_.push_back(store_.u(i) - m.value(x_est_, store_.t(i)));
+  }
+  OvertoneSearch search;
+  search.min_rad_s = config_.overtone_min_rad_s;
+  search.max_rad_s = config_.overtone_max_rad_s;
+  search.frame_interval_s = frame_interval_s_;
+  const auto found = find_overtone(overtone_t_s_, overtone_r_incr_, search);
+  if (!found) return;
+  const FitModel full(config_.fit_drift, true);
+  ParamVector x = full.convert(m, x_est_);
+  x[full.index(Param::over_cos)] = found->cos_incr;
+  x[full.index(Param::over_sin)] = found->sin_incr;
+  x[full.index(Param::over_omega)] = found->omega_rad_s;
+  background().running = false;
+  start_pass(background(), full, x);
+}
+
+void IncrementalFitter::update_report() {
+  const double span = store_.size() > 0 ? last_t_s_ - first_t_s_ : 0.0;
+  if (!have_active_ || !solved_) {
+    clear_to_acquiring(estimate_, store_.size(), invalid_, span);
+    if (store_.size() < kMinSamples || !bins_ready_) {
+      set_criterion(estimate_, "acquiring: %lld samples, need at least %lld", static_cast<long long>(store_.size()),
+                    static_cast<long long>(kMinSamples));
+    } else if (have_active_) {
+      set_criterion(estimate_, "acquiring: the oscillation is not determined yet (span %.0f s)", span);
+    } else if (background().running) {
+      set_criterion(estimate_, "acquiring: first fit from start values (44)-(47) (span %.0f s)", span);
+    } else {
+      set_criterion(estimate_, "acquiring: %s (span %.0f s)", std::string(to_string(start_failure_)).c_str(), span);
+    }
+    return;
+  }
+  Pass& act = active();
+  SolvedFit f;
+  f.model = &act.model;
+  f.x = x_est_;
+  f.covariance = covariance_;
+  const double dof_d = static_cast<double>(std::max<std::int64_t>(dof(), 1));
+  f.residual_rms_incr = std::sqrt(noise_variance() * dof_d / std::max(act.sums.weight_sum(), 1.0));
+  f.samples_used = act.sums.used();
+  f.samples_rejected = act.sums.rejected();
+  f.samples_invalid = invalid_;
+  f.span_s = span;
+  f.settled = mu_ < kSettledDamping;
+  f.bias = bias_;
+  report(f, config_, estimate_);
+  if (estimate_.state != FitState::estimating) {
+    predicted_time_s_.reset();
+    return;
+  }
+  const std::int64_t n = store_.size();
+  if (!predicted_time_s_ || n >= next_prediction_) {
+    next_prediction_ = n + kPredictEvery;
+    TimeToTargetInput in;
+    in.model = &act.model;
+    in.x = x_est_;
+    in.covariance = covariance_;
+    in.noise_sigma_incr = std::sqrt(noise_variance());
+    in.sample_rate_hz = span > 0.0 ? static_cast<double>(act.sums.used()) / span : 0.0;
+    in.t_now_s = last_t_s_;
+    in.target_sigma_incr = config_.target_mean_sigma_incr;
+    predicted_time_s_ = predict_time_to_target(in);
+    predicted_at_s_ = last_t_s_;
+  }
+  if (predicted_time_s_) estimate_.time_to_target_s = std::max(0.0, *predicted_time_s_ - (last_t_s_ - predicted_at_s_));
+}
+
+FitEstimate IncrementalFitter::final_summary() {
+  if (!have_active_) {
+    update_report();
+    return estimate_;
+  }
+  // Re-linearise over all samples until the estimate moves by less than 1e-4 sigma.
+  for (int round = 0; round < 12; ++round) {
+    if (!solve_active() || !solved_) break;
+    Pass& bg = background();
+    start_pass(bg, active().model, x_est_);
+    while (bg.cursor < store_.size()) add_to_pass(bg, bg.cursor++, bg.comparable);
+    finish_background(false);
+    if (!have_active_ || !solve_active() || !solved_) break;
+    double move = 0.0;
+    for (int k = 0; k < step_.size(); ++k) move = std::max(move, std::abs(step_[k]) / std::sqrt(covariance_(k, k)));
+    if (move < 1e-4 && mu_ == 0.0) break;
+  }
+  if (have_active_ && !solve_active()) reset_fit();
+  update_report();
+  return estimate_;
+}
+
+std::optional<OscillationModel> IncrementalFitter::model() const {
+  if (!have_active_ || !solved_ || estimate_.state == FitState::acquiring) return std::nullopt;
+  return active().model.to_oscillation_model(x_est_);
+}
+
+std::int64_t IncrementalFitter::heap_bytes() const {
+  return store_.bytes_allocated() + bins_.bytes_allocated() +
+         static_cast<std::int64_t>((overtone_t_s_.capacity() + overtone_r_incr_.capacity()) * sizeof(double));
+}
+
+}  // namespace gyrod::core::fit

@@ -1,0 +1,140 @@
+#pragma once
+// The live fit: one sample in per frame, a running estimate out per frame, with work and
+// memory per frame bounded however long the measurement runs (docs/fitter.md).
+//
+// Scheme. Every sample is stored (17 bytes). The estimate is one Gauss-Newton step from
+// a linearisation point x0, solved from moment sums (NormalEquations) that grow by one
+// sample per frame. In the background a second set of sums is built at a newer point
+// x1 = the current estimate, a bounded number of stored samples per frame; when it has
+// caught up with the newest sample it replaces the first if the true cost went down
+// (a Levenberg-Marquardt gain-ratio test on the exact costs of both points), and the
+// next pass starts. The running estimate is therefore the least-squares optimum of all
+// data so far up to the (tiny, second-order) error of a step from a recent x0, and it
+// agrees with a batch fit of the same data. Start values come from the linear
+// prediction (44)-(47) on bin means (or from the priors); the overtone is found in the
+// residual spectrum once the main oscillation is determined, then fitted jointly.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/fit/bin_means.hpp"
+#include "core/fit/fit_config.hpp"
+#include "core/fit/fit_estimate.hpp"
+#include "core/fit/fit_model.hpp"
+#include "core/fit/least_squares.hpp"
+#include "core/fit/normal_equations.hpp"
+#include "core/fit/robust_loss.hpp"
+#include "core/fit/sample_store.hpp"
+#include "core/fit/start_values.hpp"
+#include "core/oscillation_model.hpp"
+
+namespace gyrod::core::fit {
+
+/// What became of one sample (an expected per-frame outcome, not an error).
+enum class SampleOutcome {
+  accepted,
+  not_finite,           ///< t or u is NaN or infinite: ignored, counted as invalid
+  time_not_increasing,  ///< t is not after the previous sample's: ignored, counted as invalid
+};
+
+class IncrementalFitter {
+ public:
+  /// Throws InputError (naming the field) if the config is invalid.
+  explicit IncrementalFitter(const FitConfig& config);
+
+  /// t from the real timestamps (seconds, increasing; gaps and jitter are normal).
+  SampleOutcome add_sample(double t_s, double position_incr);
+
+  /// The running estimate after the last sample.
+  [[nodiscard]] const FitEstimate& estimate() const { return estimate_; }
+
+  /// The end-of-measurement summary: re-linearises over all samples until the estimate
+  /// stops moving (the batch optimum), then reports. Costs a few passes over the data
+  /// (~10 ms per hour of 25 fps samples); the running estimate is updated too.
+  FitEstimate final_summary();
+
+  /// The fitted signal, once the oscillation is determined.
+  [[nodiscard]] std::optional<OscillationModel> model() const;
+
+  [[nodiscard]] const FitConfig& config() const { return config_; }
+  [[nodiscard]] const SampleStore& samples() const { return store_; }
+  /// Bytes held by the fitter beyond its own object (sample chunks, bins, buffers).
+  [[nodiscard]] std::int64_t heap_bytes() const;
+
+ private:
+  /// One linearisation pass: moment sums of the stored samples at x0.
+  struct Pass {
+    FitModel model;
+    ParamVector x0;
+    RobustLossFunction loss;     ///< weights of this pass
+    RobustLossFunction compare;  ///< the active pass's loss: costs comparable across passes
+    NormalEquations sums;
+    double compare_cost = 0.0;
+    ResidualScaleHistogram scale;
+    std::int64_t cursor = 0;
+    bool running = false;
+    bool comparable = false;  ///< same model as the active pass: the gain-ratio test applies
+    // Box's second-order bias: sum w J tr(C H_i) with C the covariance at the pass start.
+    bool with_bias = false;
+    ParamMatrix bias_covariance;
+    ParamVector bias_sum;
+  };
+
+  void add_to_pass(Pass& pass, std::int64_t i, bool with_compare);
+  void start_pass(Pass& pass, const FitModel& model, const ParamVector& x0);
+  void run_background(std::int64_t budget);
+  void finish_background(bool start_next);
+  Pass& background() { return passes_[static_cast<std::size_t>(1 - active_)]; }
+  Pass& active() { return passes_[static_cast<std::size_t>(active_)]; }
+  [[nodiscard]] const Pass& active() const { return passes_[static_cast<std::size_t>(active_)]; }
+  bool solve_active();
+  void try_start();
+  void maybe_find_overtone();
+  void update_report();
+  void reset_fit();
+  [[nodiscard]] double noise_variance() const;
+  [[nodiscard]] std::int64_t dof() const;
+
+  FitConfig config_;
+  SampleStore store_;
+  BinMeans bins_;
+  bool bins_ready_ = false;
+  std::array<double, 32> first_intervals_s_{};
+  int intervals_seen_ = 0;
+  double frame_interval_s_ = 0.0;
+  double first_t_s_ = 0.0;
+  double last_t_s_ = 0.0;
+  std::int64_t invalid_ = 0;
+
+  // Active pass (estimate source) and background pass, swapped by index.
+  std::array<Pass, 2> passes_;
+  int active_ = 0;
+  bool have_active_ = false;
+  double mu_ = 0.0;  ///< Levenberg-Marquardt damping of the reported step
+  double nu_ = 2.0;
+  double step_chi2_ = 0.0;  ///< (x_est - x0)^T M (x_est - x0): how far the step reaches
+
+  PriorRows priors_;
+  ParamVector step_;  ///< x_est - x0 of the active pass
+  ParamVector x_est_;
+  ParamMatrix covariance_;           ///< of x_est, undamped
+  std::optional<ParamVector> bias_;  ///< Box's estimate of the least-squares bias of x_est
+  bool solved_ = false;
+
+  int bins_at_last_try_ = 0;
+  double bin_s_at_last_try_ = 0.0;
+  StartFailure start_failure_ = StartFailure::too_few_bins;
+  std::int64_t next_overtone_search_ = 0;
+  std::vector<double> overtone_t_s_;  ///< reserved buffers of the overtone search
+  std::vector<double> overtone_r_incr_;
+
+  std::int64_t next_prediction_ = 0;
+  std::optional<double> predicted_time_s_;
+  double predicted_at_s_ = 0.0;
+
+  FitEstimate estimate_;
+};
+
+}  // namespace gyrod::core::fit
