@@ -98,10 +98,12 @@ struct EndResult {
   double b_run, sb_run, w_run, sw_run;  // running estimate at the last frame
   double b_bat, sb_bat, w_bat, sw_bat;  // batch fit
   double crb_b, crb_w;
+  double worst_z;       // largest |b - truth| / sigma_b over every frame that reported b
+  double first_mean_s;  // first frame with a mean
   bool ok;
 };
 
-const std::vector<double> kCheckpointsP = {0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.75, 1.0, 1.5};
+const std::vector<double> kCheckpointsP = {0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.75, 1.0, 1.5};
 
 struct Checkpoint {
   bool reported = false;
@@ -141,8 +143,14 @@ void accuracy(const Options& o) {
     IncrementalFitter f(cfg);
     std::vector<Checkpoint> cp(kCheckpointsP.size());
     std::size_t next_cp = 0;
+    double worst_z = 0.0;
+    double first_mean_s = -1.0;
     for (std::size_t k = 0; k < s.t_s.size(); ++k) {
       f.add_sample(s.t_s[k], s.u_incr[k]);
+      if (const auto& m = f.estimate().mean_incr) {
+        worst_z = std::max(worst_z, std::abs(m->value - truth.mean_incr) / m->sigma);
+        if (first_mean_s < 0) first_mean_s = s.t_s[k];
+      }
       while (next_cp < kCheckpointsP.size() && s.t_s[k] >= kCheckpointsP[next_cp] * period) {
         const auto& e = f.estimate();
         if (e.mean_incr)
@@ -151,6 +159,8 @@ void accuracy(const Options& o) {
       }
     }
     EndResult r{};
+    r.worst_z = worst_z;
+    r.first_mean_s = first_mean_s;
     const FitEstimate run = f.estimate();
     const FitEstimate sum = f.final_summary();
     const BatchFitResult bat = fit_batch(s.t_s, s.u_incr, cfg);
@@ -217,7 +227,20 @@ void accuracy(const Options& o) {
   std::printf("  running (last frame) vs batch: max |diff| %.4f sigma; final summary vs batch: max |diff| %.2e sigma\n",
               max_run_vs_batch, max_sum_vs_batch);
 
+  std::vector<double> worst;
+  std::vector<double> first;
+  for (const auto& r : res) {
+    worst.push_back(r.worst_z);
+    first.push_back(r.first_mean_s / period);
+  }
   std::printf("\n== 2. honesty of the running mean during the first periods (same runs) ==\n");
+  std::printf(
+      "  largest |b - truth| / sigma_b over every frame of a run that reported b: median %.2f, 99 %% %.2f, "
+      "max %.2f; runs with any |z| > 5: %d\n",
+      quantile(worst, 0.5), quantile(worst, 0.99), *std::max_element(worst.begin(), worst.end()),
+      static_cast<int>(std::count_if(worst.begin(), worst.end(), [](double w) { return w > 5.0; })));
+  std::printf("  first frame with a mean: median %.3f period, earliest %.3f period\n", quantile(first, 0.5),
+              *std::min_element(first.begin(), first.end()));
   std::printf(
       "  t/P    reported   SD(z)   |z|>3    |z|>5    median sigma_b   (z = (b - truth) / sigma_b, when "
       "reported)\n");
@@ -242,23 +265,33 @@ void accuracy(const Options& o) {
 
 // ---- 2. time to +-1e-3 incr ------------------------------------------------------------
 
-double time_to_band(const Series& s, const FitConfig& cfg, double truth_b, double band) {
+struct BandResult {
+  double settled_at_s = 0.0;
+  double worst_z = 0.0;
+};
+
+BandResult time_to_band(const Series& s, const FitConfig& cfg, double truth_b, double band) {
   IncrementalFitter f(cfg);
-  double settled_at = 0.0;
+  BandResult r;
   for (std::size_t k = 0; k < s.t_s.size(); ++k) {
     f.add_sample(s.t_s[k], s.u_incr[k]);
     const auto& m = f.estimate().mean_incr;
     if (!m || std::abs(m->value - truth_b) >= band) {
-      settled_at = k + 1 < s.t_s.size() ? s.t_s[k + 1] : INFINITY;
+      r.settled_at_s = k + 1 < s.t_s.size() ? s.t_s[k + 1] : INFINITY;
     }
+    if (m) r.worst_z = std::max(r.worst_z, std::abs(m->value - truth_b) / m->sigma);
   }
-  return settled_at;
+  return r;
 }
 
-void time_to(const Options& o, bool priors, double prior_sigma) {
+enum class PriorCentre { none, scattered, truth };
+
+void time_to(const Options& o, PriorCentre centre, double prior_sigma) {
+  const bool priors = centre != PriorCentre::none;
   const OscillationModel truth = OscillationModel::paper_gyro();
   const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
   std::vector<double> times(static_cast<std::size_t>(o.time_runs));
+  std::vector<double> worst(static_cast<std::size_t>(o.time_runs));
   parallel_for(o.time_runs, o.threads, [&](int i) {
     SeriesSpec spec;
     spec.seed = o.seed * 7919 + 500000 + static_cast<std::uint64_t>(i);
@@ -266,21 +299,32 @@ void time_to(const Options& o, bool priors, double prior_sigma) {
     const Series s = make_series(spec);
     FitConfig cfg = FitConfig::defaults_for(MeasurementKind::gyro);
     if (priors) {
-      // An earlier measurement's values scatter about the truth by their sigma.
+      // An earlier measurement's values scatter about the truth by their sigma (or, the
+      // optimistic case, sit on it).
       std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
       std::normal_distribution<double> g(0.0, 1.0);
-      cfg.omega_prior_rad_s = Prior{truth.main.omega_rad_s + prior_sigma * g(rng), prior_sigma};
-      cfg.damping_prior_per_s = Prior{truth.main.damping_per_s + prior_sigma * g(rng), prior_sigma};
+      const double k = centre == PriorCentre::scattered ? prior_sigma : 0.0;
+      cfg.omega_prior_rad_s = Prior{truth.main.omega_rad_s + k * g(rng), prior_sigma};
+      cfg.damping_prior_per_s = Prior{truth.main.damping_per_s + k * g(rng), prior_sigma};
     }
-    times[static_cast<std::size_t>(i)] = time_to_band(s, cfg, truth.mean_incr, 1e-3);
+    const BandResult r = time_to_band(s, cfg, truth.mean_incr, 1e-3);
+    times[static_cast<std::size_t>(i)] = r.settled_at_s;
+    worst[static_cast<std::size_t>(i)] = r.worst_z;
   });
   const double t95 = quantile(times, 0.95);
   const double t50 = quantile(times, 0.5);
-  const double worst = *std::max_element(times.begin(), times.end());
-  std::printf("  %-44s 95 %% of runs: %.0f s = %.3f period   (median %.3f, worst %.3f period)\n",
-              priors ? (std::string("priors w, lam with sigma ") + std::to_string(prior_sigma).substr(0, 8)).c_str()
-                     : "no priors",
-              t95, t95 / period, t50 / period, worst / period);
+  const double latest = *std::max_element(times.begin(), times.end());
+  char label[96];
+  if (priors) {
+    std::snprintf(label, sizeof label, "priors sigma %.0e (rad/s, 1/s), %s", prior_sigma,
+                  centre == PriorCentre::scattered ? "centres scattered" : "centres on truth");
+  } else {
+    std::snprintf(label, sizeof label, "no priors");
+  }
+  std::printf(
+      "  %-50s 95 %% of runs: %.0f s = %.3f period  (median %.3f, latest %.3f period); largest |z| of "
+      "any frame %.2f\n",
+      label, t95, t95 / period, t50 / period, latest / period, *std::max_element(worst.begin(), worst.end()));
 }
 
 void crb_limit(bool priors, double prior_sigma) {
@@ -298,8 +342,7 @@ void crb_limit(bool priors, double prior_sigma) {
     for (double x = 0.0; x <= f * period; x += 0.04) t.push_back(x);
     const auto crb = cramer_rao_bound(truth, t, 0.002, cfg);
     if (crb && 1.96 * crb->sigma_mean_incr <= 1e-3) {
-      std::printf("  %-44s Cramer-Rao limit: 1.96 CRB_b = 1e-3 at %.3f period (%.0f s)\n",
-                  priors ? "  (same priors)" : "  (no priors)", f, f * period);
+      std::printf("  %-50s Cramer-Rao limit: 1.96 CRB_b(t) = 1e-3 at %.3f period (%.0f s)\n", "", f, f * period);
       return;
     }
   }
@@ -317,11 +360,15 @@ int main(int argc, char** argv) {
       "0.002 incr, %d runs each) ==\n",
       o.time_runs);
   std::printf("  targets: <= 0.7 period without priors, <= 0.5 period with priors (sigma 1e-6 rad/s, 1e-6 1/s)\n");
-  time_to(o, false, 0.0);
+  std::printf(
+      "  (the Cramer-Rao limit is the earliest time at which even an efficient estimator is within 1e-3 "
+      "with 95 %% probability at that instant)\n");
+  time_to(o, PriorCentre::none, 0.0);
   crb_limit(false, 0.0);
-  time_to(o, true, 1e-6);
+  time_to(o, PriorCentre::scattered, 1e-6);
+  time_to(o, PriorCentre::truth, 1e-6);
   crb_limit(true, 1e-6);
-  time_to(o, true, 1e-7);
+  time_to(o, PriorCentre::scattered, 1e-7);
   crb_limit(true, 1e-7);
   return 0;
 }

@@ -74,8 +74,7 @@ void run(MeasurementKind kind, double hours) {
     us[i] = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     cpu[i] = thread_cpu_us() - c0;
     allocs[i] = g_allocations.load(std::memory_order_relaxed) - a0;
-    if (std::getenv("SLOWDBG") && cpu[i] > 500)
-      std::printf("slow frame %zu t %.1f %.0f us: %s\n", i, s.t_s[i], cpu[i], f.estimate().criterion_text().data());
+    std::printf("slow frame %zu t %.1f %.0f us: %s\n", i, s.t_s[i], cpu[i], f.estimate().criterion_text().data());
   }
   const std::size_t n = us.size();
   const std::size_t tail = std::min<std::size_t>(n, 10000);

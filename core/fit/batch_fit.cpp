@@ -114,34 +114,87 @@ double median_interval_s(std::span<const double> t_s) {
   return *mid;
 }
 
-BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_incr, const FitConfig& config) {
+namespace {
+
+struct CleanInput {
+  std::vector<double> t;
+  std::vector<double> u;
+  std::vector<std::size_t> index;  ///< position in the caller's arrays
+  std::int64_t invalid = 0;
+  double span = 0.0;
+};
+
+// The finite samples, in order; throws on malformed input.
+CleanInput clean(std::span<const double> t_s, std::span<const double> u_incr, const FitConfig& config) {
   validate(config);
   if (t_s.size() != u_incr.size()) {
     throw InputError("batch fit: " + std::to_string(t_s.size()) + " times but " + std::to_string(u_incr.size()) +
                      " positions: give one time per position");
   }
-  BatchFitResult out;
-  out.model = FitModel(config.fit_drift, false);
-  out.flags.assign(t_s.size(), SampleFlag::invalid);
-  std::vector<double> t;
-  std::vector<double> u;
-  std::vector<std::size_t> input_index;
-  t.reserve(t_s.size());
-  u.reserve(t_s.size());
-  input_index.reserve(t_s.size());
+  CleanInput in;
+  in.t.reserve(t_s.size());
+  in.u.reserve(t_s.size());
+  in.index.reserve(t_s.size());
   for (std::size_t i = 0; i < t_s.size(); ++i) {
     if (!std::isfinite(t_s[i]) || !std::isfinite(u_incr[i])) continue;
-    if (!t.empty() && !(t_s[i] > t.back())) {
+    if (!in.t.empty() && !(t_s[i] > in.t.back())) {
       throw InputError("batch fit: t_s[" + std::to_string(i) + "] = " + std::to_string(t_s[i]) +
-                       " s does not follow the previous time " + std::to_string(t.back()) + " s: times must increase");
+                       " s does not follow the previous time " + std::to_string(in.t.back()) +
+                       " s: times must increase");
     }
-    t.push_back(t_s[i]);
-    u.push_back(u_incr[i]);
-    input_index.push_back(i);
+    in.t.push_back(t_s[i]);
+    in.u.push_back(u_incr[i]);
+    in.index.push_back(i);
   }
-  const auto invalid = static_cast<std::int64_t>(t_s.size() - t.size());
-  const double span = t.empty() ? 0.0 : t.back() - t.front();
-  clear_to_acquiring(out.estimate, static_cast<std::int64_t>(t.size()), invalid, span);
+  in.invalid = static_cast<std::int64_t>(t_s.size() - in.t.size());
+  in.span = in.t.empty() ? 0.0 : in.t.back() - in.t.front();
+  return in;
+}
+
+BatchFitResult acquiring_result(const CleanInput& in, std::size_t inputs, const FitModel& model) {
+  BatchFitResult out;
+  out.model = model;
+  out.flags.assign(inputs, SampleFlag::invalid);
+  for (std::size_t i : in.index) out.flags[i] = SampleFlag::used;
+  clear_to_acquiring(out.estimate, static_cast<std::int64_t>(in.t.size()), in.invalid, in.span);
+  return out;
+}
+
+// Flags, parameters and the report of a finished stage.
+void finish(const CleanInput& in, const FitConfig& config, const Stage& stage, BatchFitResult& out) {
+  out.has_fit = true;
+  out.x = stage.x;
+  out.covariance = stage.covariance;
+  out.noise_sigma_incr = stage.noise_sigma;
+  for (std::size_t i = 0; i < in.t.size(); ++i) {
+    const double w = stage.weight[i];
+    out.flags[in.index[i]] = w == 1.0 ? SampleFlag::used : w > 0.0 ? SampleFlag::downweighted : SampleFlag::rejected;
+  }
+  if (!stage.ok) {
+    set_criterion(out.estimate, "acquiring: the nonlinear fit did not converge");
+    return;
+  }
+  SolvedFit solved;
+  solved.model = &out.model;
+  solved.x = stage.x;
+  solved.covariance = stage.covariance;
+  solved.residual_rms_incr = stage.residual_rms;
+  solved.samples_used = stage.used;
+  solved.samples_rejected = stage.rejected;
+  solved.samples_invalid = in.invalid;
+  solved.span_s = in.span;
+  solved.bias = least_squares_bias(out.model, WeightedSamples{in.t, in.u, stage.weight}, stage.x, stage.covariance,
+                                   stage.noise_sigma * stage.noise_sigma);
+  report(solved, config, out.estimate);
+}
+
+}  // namespace
+
+BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_incr, const FitConfig& config) {
+  const CleanInput in = clean(t_s, u_incr, config);
+  const std::vector<double>& t = in.t;
+  const std::vector<double>& u = in.u;
+  BatchFitResult out = acquiring_result(in, t_s.size(), FitModel(config.fit_drift, false));
   if (t.size() < kMinSamples) {
     set_criterion(out.estimate, "acquiring: %zu valid samples, need at least %zu", t.size(), kMinSamples);
     return out;
@@ -152,7 +205,9 @@ BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_
   StartFailure why = StartFailure::none;
   const auto start = start_values(bins, out.model, config, &why);
   if (!start) {
-    set_criterion(out.estimate, "acquiring: %s (span %.0f s)", std::string(to_string(why)).c_str(), span);
+    const std::string_view reason = to_string(why);
+    set_criterion(out.estimate, "acquiring: %.*s (span %.0f s)", static_cast<int>(reason.size()), reason.data(),
+                  in.span);
     return out;
   }
   // Polish on the bin means (cheap), then the real timestamps.
@@ -200,30 +255,21 @@ BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_
       }
     }
   }
-  out.has_fit = true;
-  out.x = stage.x;
-  out.covariance = stage.covariance;
-  out.noise_sigma_incr = stage.noise_sigma;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double w = stage.weight[i];
-    out.flags[input_index[i]] = w == 1.0 ? SampleFlag::used : w > 0.0 ? SampleFlag::downweighted : SampleFlag::rejected;
-  }
-  if (!stage.ok) {
-    set_criterion(out.estimate, "acquiring: the nonlinear fit did not converge");
+  finish(in, config, stage, out);
+  return out;
+}
+
+BatchFitResult refit_batch(std::span<const double> t_s, std::span<const double> u_incr, const FitConfig& config,
+                           const FitModel& model, const ParamVector& start) {
+  const CleanInput in = clean(t_s, u_incr, config);
+  BatchFitResult out = acquiring_result(in, t_s.size(), model);
+  if (in.t.size() <= static_cast<std::size_t>(model.size()) || start.size() != model.size()) {
+    set_criterion(out.estimate, "acquiring: %zu valid samples for %d parameters", in.t.size(), model.size());
     return out;
   }
-  SolvedFit solved;
-  solved.model = &out.model;
-  solved.x = stage.x;
-  solved.covariance = stage.covariance;
-  solved.residual_rms_incr = stage.residual_rms;
-  solved.samples_used = stage.used;
-  solved.samples_rejected = stage.rejected;
-  solved.samples_invalid = invalid;
-  solved.span_s = span;
-  solved.bias = least_squares_bias(out.model, WeightedSamples{t, u, stage.weight}, stage.x, stage.covariance,
-                                   stage.noise_sigma * stage.noise_sigma);
-  report(solved, config, out.estimate);
+  const Stage stage = reweighted_fit(model, in.t, in.u, config, start);
+  out.iterations = stage.iterations;
+  finish(in, config, stage, out);
   return out;
 }
 

@@ -35,6 +35,11 @@ struct BatchFitResult {
 [[nodiscard]] BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_incr,
                                        const FitConfig& config);
 
+/// The same fit from given start values and model (no start values, no overtone
+/// search): nonlinear least squares and reweighting only. For refits of growing series.
+[[nodiscard]] BatchFitResult refit_batch(std::span<const double> t_s, std::span<const double> u_incr,
+                                         const FitConfig& config, const FitModel& model, const ParamVector& start);
+
 /// Median of the sampling intervals (the frame interval for bins and spectra).
 [[nodiscard]] double median_interval_s(std::span<const double> t_s);
 

@@ -96,11 +96,20 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out, con
   const ParameterEstimate b = param(x, c, ib);
 
   if (!fit.settled) {
-    set_criterion(out, "acquiring: the fit is still searching (damped steps)");
+    set_criterion(out, "acquiring: the fit is still moving by more than a sigma per pass");
     return;
   }
   if (!(x[iw] > 0.0)) {
     set_criterion(out, "acquiring: no oscillation found (w %.3g rad/s)", x[iw]);
+    return;
+  }
+  const double period = 2.0 * std::numbers::pi / x[iw];
+  if (!config.omega_prior_rad_s && !(period <= config.nominal_period_s * limits.period_range_factor &&
+                                     period >= config.nominal_period_s / limits.period_range_factor)) {
+    set_criterion(out, "acquiring: fitted period %.3g s is not within %.3g..%.3g s (nominal_period_s / %g .. x %g)",
+                  period, config.nominal_period_s / limits.period_range_factor,
+                  config.nominal_period_s * limits.period_range_factor, limits.period_range_factor,
+                  limits.period_range_factor);
     return;
   }
   if (!(phase_spread <= limits.max_phase_spread_rad)) {

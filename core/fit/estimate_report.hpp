@@ -25,6 +25,9 @@ struct DeterminationLimits {
   /// |Box bias| / sigma of b and of w: above it the estimate is still ruled by the
   /// nonlinearity of a short span (biased by more than a quarter sigma).
   double max_bias_fraction = 0.25;
+  /// Without a prior on w, the fitted period must lie within nominal / f .. nominal * f:
+  /// a short span also fits oscillations of quite another period.
+  double period_range_factor = 2.0;
 };
 
 struct SolvedFit {

@@ -18,7 +18,10 @@ constexpr int kMaxPassesPerFrame = 8;
 constexpr std::int64_t kOvertoneWindow = 16384;
 constexpr std::int64_t kFirstOvertoneSearch = 1024;
 constexpr std::int64_t kPredictEvery = 25;
-constexpr double kSettledDamping = 1e-8;
+constexpr double kSettledChi2 = 2.0;
+constexpr double kEnterMove = 0.5;  // sigma per frame
+constexpr double kStayMove = 2.0;
+constexpr int kSteadyFrames = 25;
 constexpr std::int64_t kSearchBudget = 4096;
 
 std::int64_t reserve_for(const FitConfig& c) {
@@ -116,8 +119,22 @@ void IncrementalFitter::start_pass(Pass& pass, const FitModel& model, const Para
   pass.scale.clear();
   pass.cursor = 0;
   pass.running = true;
-  pass.with_bias = same && solved_;
-  if (pass.with_bias) pass.bias_covariance = covariance_;
+  // The covariance of the current estimate, in this pass's parameter layout (a new
+  // overtone's rows are zero: its nonlinearity is not part of Box's term here).
+  pass.with_bias = have_active_ && solved_;
+  if (pass.with_bias) {
+    const FitModel& from = act.model;
+    pass.bias_covariance.setZero(model.size(), model.size());
+    for (int a = 0; a < kMaxParams; ++a) {
+      for (int b = 0; b < kMaxParams; ++b) {
+        const auto pa = static_cast<Param>(a);
+        const auto pb = static_cast<Param>(b);
+        if (model.has(pa) && model.has(pb) && from.has(pa) && from.has(pb)) {
+          pass.bias_covariance(model.index(pa), model.index(pb)) = covariance_(from.index(pa), from.index(pb));
+        }
+      }
+    }
+  }
   pass.bias_sum.setZero(model.size());
 }
 
@@ -150,6 +167,9 @@ void IncrementalFitter::finish_background(bool start_next) {
     const double prior_change = 0.5 * (priors_.chi_square(act.x0) - priors_.chi_square(bg.x0));
     const double predicted = (g.dot(delta) - 0.5 * delta.dot(h * delta)) / s2 + prior_change;
     const double actual = (act.sums.loss_sum() - bg.compare_cost) / s2 + prior_change;
+    // The estimate is settled when a pass changes the cost by less than ~2 in chi-square
+    // units (the optimum moved by about a sigma or less), taken or not.
+    settled_ = std::abs(predicted) < kSettledChi2 && std::abs(actual) < kSettledChi2;
     // Below ~1e-6 in chi-square units the step is immaterial: accept (no change).
     if (predicted > 1e-6) {
       const double rho = actual / predicted;
@@ -158,7 +178,7 @@ void IncrementalFitter::finish_background(bool start_next) {
       // eigenvalues far below 1e-3 (b, A and w nearly collinear), and any damping
       // would hold the estimate back along them.
       if (accept) {
-        mu_ = rho > 0.75 ? mu_ / 10.0 : mu_ * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        mu_ *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
         if (mu_ < 1e-9) mu_ = 0.0;
         nu_ = 2.0;
       } else {
@@ -168,6 +188,8 @@ void IncrementalFitter::finish_background(bool start_next) {
     } else if (actual < -1e-3) {
       accept = false;  // the quadratic model predicted nothing, yet the cost rose
     }
+  } else {
+    settled_ = false;  // a new model or the first pass: one comparison first
   }
   if (accept) {
     active_ = 1 - active_;
@@ -253,7 +275,12 @@ void IncrementalFitter::reset_fit() {
   mu_ = 0.0;
   nu_ = 2.0;
   step_chi2_ = 0.0;
+  settled_ = false;
+  determined_once_ = false;
+  have_previous_ = false;
+  steady_frames_ = 0;
   predicted_time_s_.reset();
+  restarted_ = true;
   // Retry once more bins have arrived.
   bins_at_last_try_ = bins_.size();
   bin_s_at_last_try_ = bins_.bin_s();
@@ -270,6 +297,7 @@ void IncrementalFitter::try_start() {
   const FitModel model(config_.fit_drift, false);
   const auto x = start_values(bins_, model, config_, &start_failure_);
   if (!x) return;
+  restarted_ = false;
   mu_ = 0.0;
   nu_ = 2.0;
   solved_ = false;
@@ -318,7 +346,11 @@ void IncrementalFitter::update_report() {
     } else if (background().running) {
       set_criterion(estimate_, "acquiring: first fit from start values (44)-(47) (span %.0f s)", span);
     } else {
-      set_criterion(estimate_, "acquiring: %s (span %.0f s)", std::string(to_string(start_failure_)).c_str(), span);
+      const std::string_view reason = restarted_ ? std::string_view(
+                                                       "the fit left the valid range (w, lam); restarting "
+                                                       "from new start values as data arrive")
+                                                 : to_string(start_failure_);
+      set_criterion(estimate_, "acquiring: %.*s (span %.0f s)", static_cast<int>(reason.size()), reason.data(), span);
     }
     return;
   }
@@ -333,9 +365,26 @@ void IncrementalFitter::update_report() {
   f.samples_rejected = act.sums.rejected();
   f.samples_invalid = invalid_;
   f.span_s = span;
-  f.settled = mu_ < kSettledDamping;
+  // Steadiness: new data move the optimum by ~sigma / sqrt(N) per frame. Entering
+  // "estimating" takes kSteadyFrames frames in a row that move b and w by less than
+  // 0.5 sigma each (and a settled pass); staying takes less than 2 sigma per frame. A
+  // fit that jumps (a short span's spurious minimum giving way) is not reported.
+  const int ib = act.model.index(Param::mean);
+  const int iw = act.model.index(Param::main_omega);
+  double move = 0.0;
+  if (have_previous_) {
+    move = std::max(std::abs(x_est_[ib] - previous_mean_) / std::sqrt(covariance_(ib, ib)),
+                    std::abs(x_est_[iw] - previous_omega_) / std::sqrt(covariance_(iw, iw)));
+  }
+  previous_mean_ = x_est_[ib];
+  previous_omega_ = x_est_[iw];
+  have_previous_ = true;
+  const bool steady = determined_once_ ? move < kStayMove : (move < kEnterMove && settled_);
+  steady_frames_ = steady ? steady_frames_ + 1 : 0;
+  f.settled = determined_once_ ? steady : steady_frames_ >= kSteadyFrames;
   f.bias = bias_;
   report(f, config_, estimate_);
+  determined_once_ = estimate_.state != FitState::acquiring;
   if (estimate_.state != FitState::estimating) {
     predicted_time_s_.reset();
     return;

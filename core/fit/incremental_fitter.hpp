@@ -114,7 +114,13 @@ class IncrementalFitter {
   bool have_active_ = false;
   double mu_ = 0.0;  ///< Levenberg-Marquardt damping of the reported step
   double nu_ = 2.0;
-  double step_chi2_ = 0.0;  ///< (x_est - x0)^T M (x_est - x0): how far the step reaches
+  double step_chi2_ = 0.0;
+  bool settled_ = false;          ///< the last pass changed the cost by < 2 (chi-square units)
+  bool determined_once_ = false;  ///< the last report was not "acquiring"
+  bool have_previous_ = false;    ///< previous frame's b and w, for the steadiness test
+  double previous_mean_ = 0.0;
+  double previous_omega_ = 0.0;
+  int steady_frames_ = 0;  ///< (x_est - x0)^T M (x_est - x0): how far the step reaches
 
   PriorRows priors_;
   ParamVector step_;  ///< x_est - x0 of the active pass
@@ -126,6 +132,7 @@ class IncrementalFitter {
   int bins_at_last_try_ = 0;
   double bin_s_at_last_try_ = 0.0;
   StartFailure start_failure_ = StartFailure::too_few_bins;
+  bool restarted_ = false;  ///< the last fit was abandoned (out of range)
   std::int64_t next_overtone_search_ = 0;
   std::vector<double> overtone_t_s_;  ///< reserved buffers of the overtone search
   std::vector<double> overtone_r_incr_;
