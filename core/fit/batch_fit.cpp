@@ -33,6 +33,8 @@ struct Stage {
   std::vector<double> weight;
   double noise_sigma = 0.0;
   double residual_rms = 0.0;
+  double huber_threshold = 0.0;    // of the final weights; 0: plain least squares
+  double prior_noise_sigma = 0.0;  // s that weighed the priors in the final solve
   std::int64_t used = 0;
   std::int64_t rejected = 0;
   int iterations = 0;
@@ -69,6 +71,7 @@ Stage reweighted_fit(const FitModel& model, std::span<const double> t, std::span
       abs_r[i] = std::abs(residual[i]);
     }
     const RobustLossFunction loss(config.loss, config.huber_k, config.reject_k, robust_sigma(abs_r));
+    s.huber_threshold = loss.active() ? config.huber_k * loss.scale_incr() : 0.0;
     double max_weight_change = 0.0;
     s.used = 0;
     s.rejected = 0;
@@ -87,7 +90,8 @@ Stage reweighted_fit(const FitModel& model, std::span<const double> t, std::span
     const double dof = static_cast<double>(s.used) - model.size();
     if (!(dof > 0.0)) return s;
     const WeightedSamples data{t, u, s.weight};
-    const auto lm = levenberg_marquardt(model, data, priors, std::sqrt(sum_w_r2 / dof), s.x);
+    s.prior_noise_sigma = std::sqrt(sum_w_r2 / dof);
+    const auto lm = levenberg_marquardt(model, data, priors, s.prior_noise_sigma, s.x);
     s.iterations += lm.iterations;
     const ParamVector previous = s.x;
     s.x = lm.x;
@@ -166,6 +170,8 @@ void finish(const CleanInput& in, const FitConfig& config, const Stage& stage, B
   out.x = stage.x;
   out.covariance = stage.covariance;
   out.noise_sigma_incr = stage.noise_sigma;
+  out.huber_threshold_incr = stage.huber_threshold;
+  out.prior_noise_sigma_incr = stage.prior_noise_sigma;
   for (std::size_t i = 0; i < in.t.size(); ++i) {
     const double w = stage.weight[i];
     out.flags[in.index[i]] = w == 1.0 ? SampleFlag::used : w > 0.0 ? SampleFlag::downweighted : SampleFlag::rejected;

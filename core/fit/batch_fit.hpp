@@ -25,6 +25,11 @@ struct BatchFitResult {
   ParamMatrix covariance;
   bool has_fit = false;           ///< a nonlinear fit was carried out (even if not determined)
   double noise_sigma_incr = 0.0;  ///< sqrt(sum w r^2 / (n - p))
+  /// The objective the final solve minimised, for independent references: Huber's loss
+  /// with this threshold (0: plain least squares) over the samples not rejected, plus the
+  /// priors weighed against data of this noise sigma.
+  double huber_threshold_incr = 0.0;
+  double prior_noise_sigma_incr = 0.0;
   int iterations = 0;             ///< Levenberg-Marquardt iterations, all stages
   std::vector<SampleFlag> flags;  ///< one per input sample
 };
