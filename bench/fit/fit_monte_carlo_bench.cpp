@@ -36,21 +36,24 @@ struct Options {
 };
 
 Options parse(int argc, char** argv) {
+  // scripts/run-bench hands its arguments to every benchmark: unknown ones are ignored.
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    const long v = std::strtol(argv[i + 1], nullptr, 10);
-    if (k == "--runs")
-      o.runs = static_cast<int>(v);
-    else if (k == "--time-runs")
-      o.time_runs = static_cast<int>(v);
-    else if (k == "--threads")
-      o.threads = static_cast<int>(v);
-    else if (k == "--seed")
-      o.seed = static_cast<std::uint64_t>(v);
-    else {
-      std::fprintf(stderr, "unknown option %s (use --runs N --time-runs N --threads N --seed N)\n", k.c_str());
-      std::exit(2);
+    const bool has_value = i + 1 < argc;
+    auto value = [&] { return has_value ? std::strtol(argv[++i], nullptr, 10) : 0L; };
+    if (k == "--runs" && has_value) {
+      o.runs = static_cast<int>(std::max(10L, value()));
+    } else if (k == "--time-runs" && has_value) {
+      o.time_runs = static_cast<int>(std::max(10L, value()));
+    } else if (k == "--threads" && has_value) {
+      o.threads = static_cast<int>(std::max(1L, value()));
+    } else if (k == "--seed" && has_value) {
+      o.seed = static_cast<std::uint64_t>(value());
+    } else {
+      std::fprintf(stderr,
+                   "bench_fit_monte_carlo: ignoring %s (options: --runs N --time-runs N --threads N --seed N)\n",
+                   k.c_str());
     }
   }
   return o;

@@ -55,8 +55,9 @@ double percentile(std::vector<double> v, double q) {
 
 void run(MeasurementKind kind, double hours) {
   SeriesSpec spec;
-  spec.signal = kind == MeasurementKind::tape_zero ? gyrod::core::OscillationModel::paper_tape_zero()
-                                                   : gyrod::core::OscillationModel::paper_gyro();
+  spec.signal = kind == MeasurementKind::tape_zero  ? gyrod::core::OscillationModel::paper_tape_zero()
+                : kind == MeasurementKind::tracking ? tracking_signal_example()
+                                                    : gyrod::core::OscillationModel::paper_gyro();
   spec.duration_s = hours * 3600.0;
   spec.noise_incr = 0.02;
   spec.drop_probability = 0.0;  // exactly 25 fps: 180,000 samples in 2 h
@@ -74,7 +75,6 @@ void run(MeasurementKind kind, double hours) {
     us[i] = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     cpu[i] = thread_cpu_us() - c0;
     allocs[i] = g_allocations.load(std::memory_order_relaxed) - a0;
-    std::printf("slow frame %zu t %.1f %.0f us: %s\n", i, s.t_s[i], cpu[i], f.estimate().criterion_text().data());
   }
   const std::size_t n = us.size();
   const std::size_t tail = std::min<std::size_t>(n, 10000);
@@ -114,19 +114,24 @@ void run(MeasurementKind kind, double hours) {
 
 int main(int argc, char** argv) {
   double hours = 2.0;
-  std::string kind = "gyro";
-  for (int i = 1; i + 1 < argc; i += 2) {
+  std::string kind;  // all three kinds unless one is asked for
+  // scripts/run-bench hands its arguments to every benchmark: unknown ones are ignored.
+  for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--hours") {
-      hours = std::strtod(argv[i + 1], nullptr);
-    } else if (k == "--kind") {
-      kind = argv[i + 1];
+    if (k == "--hours" && i + 1 < argc) {
+      hours = std::clamp(std::strtod(argv[++i], nullptr), 0.01, 48.0);
+    } else if (k == "--kind" && i + 1 < argc) {
+      kind = argv[++i];
     } else {
-      std::fprintf(stderr, "unknown option %s (use --hours H --kind gyro|tape-zero|tracking)\n", k.c_str());
-      return 2;
+      std::fprintf(stderr, "bench_fit_speed: ignoring %s (options: --hours H --kind gyro|tape-zero|tracking)\n",
+                   k.c_str());
     }
   }
   std::printf("bench_fit_speed: one thread; pin it with taskset -c 1 for per-core figures\n");
-  run(parse_measurement_kind(kind), hours);
+  if (kind.empty()) {
+    for (const auto k : {MeasurementKind::gyro, MeasurementKind::tape_zero, MeasurementKind::tracking}) run(k, hours);
+  } else {
+    run(parse_measurement_kind(kind), hours);
+  }
   return 0;
 }

@@ -38,4 +38,12 @@ Series make_series(const SeriesSpec& spec) {
   return s;
 }
 
+OscillationModel tracking_signal_example() {
+  OscillationModel m;
+  m.mean_incr = 0.3;
+  m.drift_incr_per_s = 2e-4;
+  m.main = {.amplitude_incr = 0.05, .damping_per_s = -1e-3, .omega_rad_s = 9.63713452, .phase_rad = 1.0};
+  return m;
+}
+
 }  // namespace gyrod::core::fit

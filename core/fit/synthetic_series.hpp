@@ -36,4 +36,8 @@ struct Series {
 
 [[nodiscard]] Series make_series(const SeriesSpec& spec);
 
+/// A tracking run as the gyro scale shows it: the fast w2K (Table 3) with a small
+/// amplitude on a slowly drifting offset (the operator's imperfect following).
+[[nodiscard]] OscillationModel tracking_signal_example();
+
 }  // namespace gyrod::core::fit

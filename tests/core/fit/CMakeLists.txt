@@ -28,4 +28,6 @@ endif()
 add_test(NAME core_fit.scipy_reference
   COMMAND ${GYROD_SCIPY_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/validate-fit-scipy.py
           --helper $<TARGET_FILE:fit_scipy_export>)
-set_tests_properties(core_fit.scipy_reference PROPERTIES LABELS "core_fit_test;scipy" SKIP_RETURN_CODE 77)
+# The helper's code is the library the unit tests run under the sanitizers; the Python
+# side would only be slowed down there.
+set_tests_properties(core_fit.scipy_reference PROPERTIES LABELS "core_fit_test;scipy;no_sanitizer" SKIP_RETURN_CODE 77)

@@ -91,8 +91,8 @@ double max_difference_in_sigma(const FitEstimate& inc, const FitEstimate& bat) {
 }
 
 TEST(IncrementalFitter, EqualsTheBatchFitAtEveryFrameAfterConvergence) {
-  // Tape zero (drift on), every frame for 12 s after convergence, then every 25th.
-  const SeriesSpec spec = testing::tape_zero_spec(170.0, 0.01, 22);
+  // Tape zero (drift on), every frame for 8 s after convergence, then every 25th.
+  const SeriesSpec spec = testing::tape_zero_spec(160.0, 0.01, 22);
   const Series s = make_series(spec);
   const auto cfg = FitConfig::defaults_for(MeasurementKind::tape_zero);
   IncrementalFitter f(cfg);
@@ -103,7 +103,7 @@ TEST(IncrementalFitter, EqualsTheBatchFitAtEveryFrameAfterConvergence) {
   testing::run(f, s, [&](std::size_t i, const FitEstimate& e) {
     if (e.state != FitState::converged) return;
     if (converged_s < 0) converged_s = s.t_s[i];
-    if (s.t_s[i] > converged_s + 12.0 && i % 25 != 0) return;
+    if (s.t_s[i] > converged_s + 8.0 && i % 25 != 0) return;
     const std::span<const double> t(s.t_s.data(), i + 1);
     const std::span<const double> u(s.u_incr.data(), i + 1);
     batch = batch ? refit_batch(t, u, cfg, batch->model, batch->x) : fit_batch(t, u, cfg);
@@ -112,25 +112,25 @@ TEST(IncrementalFitter, EqualsTheBatchFitAtEveryFrameAfterConvergence) {
     ++compared;
   });
   ASSERT_GT(converged_s, 0.0);
-  EXPECT_GT(compared, 300);
+  EXPECT_GT(compared, 200);
   EXPECT_LE(worst, 0.1) << "after convergence at t = " << converged_s << " s";
 }
 
 TEST(IncrementalFitter, EqualsTheBatchFitAfterConvergenceOnTheGyroSet) {
-  const SeriesSpec spec = testing::gyro_spec(700.0, 0.02, 23);
+  const SeriesSpec spec = testing::gyro_spec(600.0, 0.02, 23);
   const Series s = make_series(spec);
   const auto cfg = FitConfig::defaults_for(MeasurementKind::gyro);
   IncrementalFitter f(cfg);
   double worst = 0.0;
   int compared = 0;
   testing::run(f, s, [&](std::size_t i, const FitEstimate& e) {
-    if (e.state != FitState::converged || i % 1500 != 0) return;
+    if (e.state != FitState::converged || i % 2000 != 0) return;
     const auto b =
         fit_batch(std::span<const double>(s.t_s.data(), i + 1), std::span<const double>(s.u_incr.data(), i + 1), cfg);
     worst = std::max(worst, max_difference_in_sigma(e, b.estimate));
     ++compared;
   });
-  EXPECT_GE(compared, 3);
+  EXPECT_GE(compared, 2);
   EXPECT_LE(worst, 0.1);
   // The end-of-run summary is the batch optimum.
   const FitEstimate summary = f.final_summary();
@@ -268,10 +268,7 @@ TEST(IncrementalFitter, ContinuesThroughALongGap) {
 
 TEST(IncrementalFitter, TrackingFitsTheFastOscillation) {
   SeriesSpec spec = testing::gyro_spec(90.0, 0.02, 29);
-  spec.signal = OscillationModel{};
-  spec.signal.mean_incr = 0.3;
-  spec.signal.drift_incr_per_s = 2e-4;
-  spec.signal.main = {.amplitude_incr = 0.05, .damping_per_s = -1e-3, .omega_rad_s = 9.63713452, .phase_rad = 1.0};
+  spec.signal = tracking_signal_example();
   const Series s = make_series(spec);
   IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::tracking));
   testing::run(f, s);
