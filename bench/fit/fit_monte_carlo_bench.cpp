@@ -101,10 +101,13 @@ struct EndResult {
   double b_run, sb_run, w_run, sw_run;  // running estimate at the last frame
   double b_bat, sb_bat, w_bat, sw_bat;  // batch fit
   double crb_b, crb_w;
+  bool with_batch;
   double worst_z;       // largest |b - truth| / sigma_b over every frame that reported b
   double first_mean_s;  // first frame with a mean
   bool ok;
 };
+
+constexpr int kBatchRuns = 100;
 
 const std::vector<double> kCheckpointsP = {0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.75, 1.0, 1.5};
 
@@ -166,16 +169,21 @@ void accuracy(const Options& o) {
     r.first_mean_s = first_mean_s;
     const FitEstimate run = f.estimate();
     const FitEstimate sum = f.final_summary();
-    const BatchFitResult bat = fit_batch(s.t_s, s.u_incr, cfg);
-    r.ok = run.mean_incr && sum.mean_incr && bat.estimate.mean_incr && run.omega_rad_s && sum.omega_rad_s &&
-           bat.estimate.omega_rad_s;
+    // The batch fit (an independent solver of the same objective) on the first
+    // kBatchRuns runs: it agrees with the summary to ~1e-3 sigma, and costs as much again.
+    const bool with_batch = i < kBatchRuns;
+    const BatchFitResult bat = with_batch ? fit_batch(s.t_s, s.u_incr, cfg) : BatchFitResult{};
+    r.with_batch = with_batch && bat.estimate.mean_incr && bat.estimate.omega_rad_s;
+    r.ok = run.mean_incr && sum.mean_incr && run.omega_rad_s && sum.omega_rad_s;
     if (r.ok) {
       r.b_run = run.mean_incr->value, r.sb_run = run.mean_incr->sigma;
       r.w_run = run.omega_rad_s->value, r.sw_run = run.omega_rad_s->sigma;
       r.b_sum = sum.mean_incr->value, r.sb_sum = sum.mean_incr->sigma;
       r.w_sum = sum.omega_rad_s->value, r.sw_sum = sum.omega_rad_s->sigma;
-      r.b_bat = bat.estimate.mean_incr->value, r.sb_bat = bat.estimate.mean_incr->sigma;
-      r.w_bat = bat.estimate.omega_rad_s->value, r.sw_bat = bat.estimate.omega_rad_s->sigma;
+      if (r.with_batch) {
+        r.b_bat = bat.estimate.mean_incr->value, r.sb_bat = bat.estimate.mean_incr->sigma;
+        r.w_bat = bat.estimate.omega_rad_s->value, r.sw_bat = bat.estimate.omega_rad_s->sigma;
+      }
       const auto crb = cramer_rao_bound(truth, s.t_s, spec.noise_incr, cfg);
       r.ok = crb.has_value();
       if (crb) {
@@ -225,10 +233,15 @@ void accuracy(const Options& o) {
   print_row("w  final summary", w_sum, sw_sum, truth.main.omega_rad_s, crb_w);
   print_row("b  running, last frame", b_run, sb_run, truth.mean_incr, crb_b);
   print_row("w  running, last frame", w_run, sw_run, truth.main.omega_rad_s, crb_w);
-  print_row("b  batch fit", b_bat, sb_bat, truth.mean_incr, crb_b);
-  print_row("w  batch fit", w_bat, sw_bat, truth.main.omega_rad_s, crb_w);
-  std::printf("  running (last frame) vs batch: max |diff| %.4f sigma; final summary vs batch: max |diff| %.2e sigma\n",
-              max_run_vs_batch, max_sum_vs_batch);
+  char label[48];
+  std::snprintf(label, sizeof label, "b  batch fit (%zu runs)", b_bat.size());
+  print_row(label, b_bat, sb_bat, truth.mean_incr, crb_b);
+  std::snprintf(label, sizeof label, "w  batch fit (%zu runs)", w_bat.size());
+  print_row(label, w_bat, sw_bat, truth.main.omega_rad_s, crb_w);
+  std::printf(
+      "  on those runs: running (last frame) vs batch: max |diff| %.4f sigma; final summary vs batch: max |diff| "
+      "%.2e sigma\n",
+      max_run_vs_batch, max_sum_vs_batch);
 
   std::vector<double> worst;
   std::vector<double> first;
@@ -289,13 +302,13 @@ BandResult time_to_band(const Series& s, const FitConfig& cfg, double truth_b, d
 
 enum class PriorCentre { none, scattered, truth };
 
-void time_to(const Options& o, PriorCentre centre, double prior_sigma) {
+void time_to(const Options& o, PriorCentre centre, double prior_sigma, int runs) {
   const bool priors = centre != PriorCentre::none;
   const OscillationModel truth = OscillationModel::paper_gyro();
   const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
-  std::vector<double> times(static_cast<std::size_t>(o.time_runs));
-  std::vector<double> worst(static_cast<std::size_t>(o.time_runs));
-  parallel_for(o.time_runs, o.threads, [&](int i) {
+  std::vector<double> times(static_cast<std::size_t>(runs));
+  std::vector<double> worst(static_cast<std::size_t>(runs));
+  parallel_for(runs, o.threads, [&](int i) {
     SeriesSpec spec;
     spec.seed = o.seed * 7919 + 500000 + static_cast<std::uint64_t>(i);
     spec.noise_incr = 0.002;
@@ -360,18 +373,17 @@ int main(int argc, char** argv) {
   accuracy(o);
   std::printf(
       "\n== 3. time until the running mean stays within +-1e-3 incr to the end (900 s runs, readout noise "
-      "0.002 incr, %d runs each) ==\n",
-      o.time_runs);
+      "0.002 incr) ==\n");
   std::printf("  targets: <= 0.7 period without priors, <= 0.5 period with priors (sigma 1e-6 rad/s, 1e-6 1/s)\n");
   std::printf(
       "  (the Cramer-Rao limit is the earliest time at which even an efficient estimator is within 1e-3 "
       "with 95 %% probability at that instant)\n");
-  time_to(o, PriorCentre::none, 0.0);
+  time_to(o, PriorCentre::none, 0.0, o.time_runs);
   crb_limit(false, 0.0);
-  time_to(o, PriorCentre::scattered, 1e-6);
-  time_to(o, PriorCentre::truth, 1e-6);
+  time_to(o, PriorCentre::scattered, 1e-6, o.time_runs);
+  time_to(o, PriorCentre::truth, 1e-6, o.time_runs / 2);
   crb_limit(true, 1e-6);
-  time_to(o, PriorCentre::scattered, 1e-7);
+  time_to(o, PriorCentre::scattered, 1e-7, o.time_runs / 2);
   crb_limit(true, 1e-7);
   return 0;
 }

@@ -33,6 +33,7 @@ void BinMeans::add(double t_s, double u_incr) {
   b.count += 1.0;
   b.sum_t_s += t_s;
   b.sum_u_incr += u_incr;
+  b.sum_t2_s2 += t_s * t_s;
 }
 
 void BinMeans::merge_pairs() {
@@ -46,6 +47,7 @@ void BinMeans::merge_pairs() {
       m.count += o.count;
       m.sum_t_s += o.sum_t_s;
       m.sum_u_incr += o.sum_u_incr;
+      m.sum_t2_s2 += o.sum_t2_s2;
     }
     bins_[j] = m;
   }

@@ -6,6 +6,7 @@
 // out (NOTES.md: on raw 25 fps samples it drowns). Bounded: when all bins are used,
 // neighbours merge pairwise and the bin length doubles.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -17,8 +18,14 @@ class BinMeans {
     double count = 0.0;
     double sum_t_s = 0.0;
     double sum_u_incr = 0.0;
+    double sum_t2_s2 = 0.0;  ///< sum of t^2: the spread of the times within the bin
     [[nodiscard]] double mean_t_s() const { return sum_t_s / count; }
     [[nodiscard]] double mean_u_incr() const { return sum_u_incr / count; }
+    /// Variance of the sample times in the bin (for the curvature of the bin average).
+    [[nodiscard]] double var_t_s2() const {
+      const double m = mean_t_s();
+      return std::max(0.0, sum_t2_s2 / count - m * m);
+    }
   };
 
   /// Bins of `bin_s` seconds, the first centred on `origin_s`; at most `capacity` bins.

@@ -54,6 +54,16 @@ ParameterEstimate phase_of(const ParamVector& x, const ParamMatrix& cov, int ci,
   return {phi, propagate(cov, ci, si, a2 / amp2, -a1 / amp2)};
 }
 
+DeterminationLimits DeterminationLimits::relaxed(double factor) const {
+  DeterminationLimits r = *this;
+  r.max_phase_spread_rad *= factor;
+  r.min_amplitude_snr /= factor;
+  r.max_mean_sigma_fraction *= factor;
+  r.max_bias_fraction *= factor;
+  r.min_span_periods /= factor;
+  return r;  // the period range and the overtone's significance stay as they are
+}
+
 void clear_to_acquiring(FitEstimate& out, std::int64_t used, std::int64_t invalid, double span_s) {
   out.state = FitState::acquiring;
   out.mean_incr.reset();
@@ -110,6 +120,12 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out, con
                   period, config.nominal_period_s / limits.period_range_factor,
                   config.nominal_period_s * limits.period_range_factor, limits.period_range_factor,
                   limits.period_range_factor);
+    return;
+  }
+  const double longer_period = std::max(period, config.nominal_period_s);
+  if (!config.omega_prior_rad_s && !(fit.span_s >= limits.min_span_periods * longer_period)) {
+    set_criterion(out, "acquiring: span %.0f s < %.2g of the period (%.0f s)", fit.span_s, limits.min_span_periods,
+                  longer_period);
     return;
   }
   if (!(phase_spread <= limits.max_phase_spread_rad)) {

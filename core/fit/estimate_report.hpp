@@ -28,6 +28,14 @@ struct DeterminationLimits {
   /// Without a prior on w, the fitted period must lie within nominal / f .. nominal * f:
   /// a short span also fits oscillations of quite another period.
   double period_range_factor = 2.0;
+  /// Without a prior on w, the span must cover this many periods (of the fitted or the
+  /// nominal period, whichever is longer): a shorter arc is fitted by a whole ridge of
+  /// (b, A, w, lam) whose local covariance understates the uncertainty.
+  double min_span_periods = 0.2;
+
+  /// The limits for staying determined: each loosened by `factor` (hysteresis, so that a
+  /// estimate near a limit does not flicker between states).
+  [[nodiscard]] DeterminationLimits relaxed(double factor) const;
 };
 
 struct SolvedFit {

@@ -64,6 +64,21 @@ double FitModel::value_and_gradient(const ParamVector& x, double t_s, double* ro
   return u;
 }
 
+double FitModel::bin_mean_and_gradient(const ParamVector& x, double t_s, double var_t_s2, double* row) const {
+  const double u = value_and_gradient(x, t_s, row);
+  // With f = e^{lam t}(a1 cos wt + a2 sin wt) and g = e^{lam t}(a2 cos wt - a1 sin wt):
+  // f'' = (lam^2 - w^2) f + 2 lam w g.
+  const double a1 = x[index(Param::main_cos)];
+  const double a2 = x[index(Param::main_sin)];
+  const double lam = x[index(Param::main_damping)];
+  const double w = x[index(Param::main_omega)];
+  const double ec = row[index(Param::main_cos)];
+  const double es = row[index(Param::main_sin)];
+  const double f = a1 * ec + a2 * es;
+  const double g = a2 * ec - a1 * es;
+  return u + 0.5 * var_t_s2 * ((lam * lam - w * w) * f + 2.0 * lam * w * g);
+}
+
 double FitModel::curvature_trace(const ParamMatrix& c, const double* row, double t_s) const {
   // With f = e^{lam t}(a1 cos wt + a2 sin wt) and g = e^{lam t}(a2 cos wt - a1 sin wt):
   // f_ll = t^2 f, f_ww = -t^2 f, f_lw = t^2 g, f_a1l = t e c, f_a2l = t e s,

@@ -50,6 +50,13 @@ class FitModel {
   /// u(t) and the Jacobian row du/dx at t (size() entries written to `row`).
   double value_and_gradient(const ParamVector& x, double t_s, double* row) const;
 
+  /// The mean of u over samples at times of mean t and variance var_t, to second order:
+  /// u(t) + u''(t) var_t / 2 (the main term's curvature; the drift has none, and the
+  /// fast overtone must be absent: bin means average it away). Fills `row` as
+  /// value_and_gradient does (the Jacobian of u(t); the small correction's own
+  /// derivative is left out).
+  double bin_mean_and_gradient(const ParamVector& x, double t_s, double var_t_s2, double* row) const;
+
   /// tr(C d2u/dx2) at t, for Box's second-order bias of least squares (the nonlinearity
   /// of the main term only: w and lam). `row` is the Jacobian row at t from
   /// value_and_gradient, which holds every factor needed.

@@ -14,13 +14,14 @@ namespace gyrod::core::fit {
 namespace {
 
 constexpr std::int64_t kMinSamples = 33;  // 32 intervals give the frame interval
-constexpr int kMaxPassesPerFrame = 8;
+constexpr int kMaxPassesPerFrame = 2;
 constexpr std::int64_t kOvertoneWindow = 16384;
 constexpr std::int64_t kFirstOvertoneSearch = 1024;
 constexpr std::int64_t kPredictEvery = 25;
 constexpr double kSettledChi2 = 2.0;
+constexpr double kImmaterialChi2 = 1e-2;
 constexpr double kEnterMove = 0.5;  // sigma per frame
-constexpr double kStayMove = 2.0;
+constexpr double kStayMove = 1.0;
 constexpr int kSteadyFrames = 25;
 constexpr std::int64_t kSearchBudget = 4096;
 
@@ -70,10 +71,11 @@ SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr) {
 
   if (have_active_) add_to_pass(active(), n, false);
   if (!have_active_ && !background().running) try_start();
+  if (have_active_ && solved_) try_other_basin();
   // While the fit searches (early, or after a jump), passes run at up to kSearchBudget
   // samples per frame, so a Gauss-Newton iteration completes within a frame or a few;
   // once settled, at the configured rate.
-  const bool searching = !solved_ || mu_ > 0.0 || step_chi2_ > 1.0 || estimate_.state == FitState::acquiring;
+  const bool searching = !solved_ || step_chi2_ > 1.0 || !settled_;
   run_background(searching ? std::max<std::int64_t>(kSearchBudget, config_.relinearisation_samples_per_frame)
                            : config_.relinearisation_samples_per_frame);
   if (have_active_ && !solve_active()) reset_fit();
@@ -119,6 +121,7 @@ void IncrementalFitter::start_pass(Pass& pass, const FitModel& model, const Para
   pass.scale.clear();
   pass.cursor = 0;
   pass.running = true;
+  pass.candidate = false;
   // The covariance of the current estimate, in this pass's parameter layout (a new
   // overtone's rows are zero: its nonlinearity is not part of Box's term here).
   pass.with_bias = have_active_ && solved_;
@@ -156,7 +159,19 @@ void IncrementalFitter::finish_background(bool start_next) {
   Pass& bg = background();
   bg.running = false;
   bool accept = true;
-  if (have_active_ && bg.comparable) {
+  if (have_active_ && bg.comparable && bg.candidate) {
+    // Another basin: taken if the exact cost of all samples is lower there.
+    const double s2 = noise_variance();
+    accept = (active().sums.loss_sum() - bg.compare_cost) / s2 +
+                 0.5 * (priors_.chi_square(active().x0) - priors_.chi_square(bg.x0)) >
+             kImmaterialChi2;
+    if (accept) {
+      determined_once_ = false;  // the estimate jumped: it qualifies again
+      steady_frames_ = 0;
+      mu_ = 0.0;
+    }
+    settled_ = false;
+  } else if (have_active_ && bg.comparable) {
     // Levenberg-Marquardt gain ratio on exact costs: both passes now cover the same
     // samples, and bg's compare_cost uses the active pass's loss function.
     Pass& act = active();
@@ -170,28 +185,33 @@ void IncrementalFitter::finish_background(bool start_next) {
     // The estimate is settled when a pass changes the cost by less than ~2 in chi-square
     // units (the optimum moved by about a sigma or less), taken or not.
     settled_ = std::abs(predicted) < kSettledChi2 && std::abs(actual) < kSettledChi2;
-    // Below ~1e-6 in chi-square units the step is immaterial: accept (no change).
-    if (predicted > 1e-6) {
-      const double rho = actual / predicted;
-      accept = rho > 1e-3;
-      // Pure Gauss-Newton while steps succeed: early on the scaled information has
-      // eigenvalues far below 1e-3 (b, A and w nearly collinear), and any damping
-      // would hold the estimate back along them.
-      if (accept) {
-        mu_ *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
-        if (mu_ < 1e-9) mu_ = 0.0;
-        nu_ = 2.0;
-      } else {
-        mu_ = std::max(mu_, 1e-6) * nu_;
-        nu_ *= 2.0;
-      }
-    } else if (actual < -1e-3) {
-      accept = false;  // the quadratic model predicted nothing, yet the cost rose
+    // Data arrive while a pass runs, so x1 (the estimate when the pass started) may well
+    // be worse than x0 on all the data now: that is no failure. What the test checks is
+    // the linearisation: did the quadratic model of the active sums predict the change
+    // of the exact cost? A faithful model (or a gain) is taken; a worse cost than
+    // predicted is refused, and the next steps are damped (Levenberg-Marquardt).
+    const double shortfall = predicted - actual;  // > 0: worse than predicted
+    const bool faithful = shortfall <= 0.25 * std::abs(predicted) + kImmaterialChi2;
+    accept = faithful || actual > kImmaterialChi2;
+    if (faithful) {
+      mu_ = mu_ < 3e-9 ? 0.0 : mu_ / 3.0;
+      nu_ = 2.0;
+    } else if (accept) {
+      mu_ = std::max(mu_, 1e-6) * 2.0;  // a gain, but the model is poor here
+    } else {
+      mu_ = std::max(mu_, 1e-6) * nu_;
+      nu_ *= 2.0;
     }
   } else {
     settled_ = false;  // a new model or the first pass: one comparison first
   }
   if (accept) {
+    if (have_active_ && !bg.comparable) {
+      // A larger model (the overtone joined) re-converges first: the estimate is
+      // reported again once it is steady.
+      determined_once_ = false;
+      steady_frames_ = 0;
+    }
     active_ = 1 - active_;
     have_active_ = true;
     priors_ = PriorRows::from_config(active().model, config_);
@@ -286,6 +306,100 @@ void IncrementalFitter::reset_fit() {
   bin_s_at_last_try_ = bins_.bin_s();
 }
 
+double IncrementalFitter::bin_cost(const FitModel& model, const ParamVector& x) const {
+  // Bin means average the fast overtone away: the main model alone is compared, as bin
+  // averages (the curvature within a 1/64-period bin is 0.1 % of the swing: more than
+  // the bin mean's noise).
+  std::array<double, kMaxParams> row;
+  double cost = 0.0;
+  for (int k = 0; k < bins_.size(); ++k) {
+    const auto& b = bins_[k];
+    if (b.count <= 0) continue;
+    const double r = b.mean_u_incr() - model.bin_mean_and_gradient(x, b.mean_t_s(), b.var_t_s2(), row.data());
+    cost += b.count * r * r;
+  }
+  return cost;
+}
+
+bool IncrementalFitter::polish_on_bins(const FitModel& model, ParamVector& x, double& cost) const {
+  // A small Levenberg-Marquardt on the bin means (weights: counts), on fixed-capacity
+  // matrices: no allocation.
+  NormalEquations sums;
+  std::array<double, kMaxParams> row;
+  double mu = 1e-3;
+  cost = bin_cost(model, x);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    sums.reset(model.size());
+    for (int k = 0; k < bins_.size(); ++k) {
+      const auto& b = bins_[k];
+      if (b.count <= 0) continue;
+      const double r = b.mean_u_incr() - model.bin_mean_and_gradient(x, b.mean_t_s(), b.var_t_s2(), row.data());
+      sums.add(row.data(), r, b.count, 0.0);
+    }
+    ParamVector step;
+    bool improved = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      if (!solve_normal_equations(sums.hessian(), sums.gradient(), mu, step, nullptr)) return false;
+      const ParamVector trial = x + step;
+      const double c = bin_cost(model, trial);
+      if (c < cost) {
+        improved = true;
+        const double gain = cost - c;
+        x = trial;
+        cost = c;
+        mu = std::max(mu / 3.0, 1e-9);
+        if (gain < 1e-12 * cost) return true;
+      } else {
+        mu *= 4.0;
+      }
+    }
+    if (!improved) return true;
+  }
+  return true;
+}
+
+void IncrementalFitter::try_other_basin() {
+  // A short span has more than one least-squares minimum; the running fit follows the one
+  // it started in. During the first nominal period, with every new bin, two fresh starts
+  // are polished on the bin means: (44)-(47), and (47) at the nominal period. If the
+  // better fits the bins better than the running estimate's basin (likewise polished),
+  // a pass at it decides on the exact cost of all samples.
+  if (last_t_s_ - first_t_s_ > config_.nominal_period_s || background().candidate) return;
+  if (bins_.size() <= bins_at_last_basin_check_) return;
+  bins_at_last_basin_check_ = bins_.size();
+  const FitModel main(config_.fit_drift, false);
+  std::optional<ParamVector> best;
+  double best_cost = 0.0;
+  const double nominal_w =
+      config_.omega_prior_rad_s ? config_.omega_prior_rad_s->value : 2.0 * std::numbers::pi / config_.nominal_period_s;
+  const double nominal_lam = config_.damping_prior_per_s ? config_.damping_prior_per_s->value : 0.0;
+  for (auto start : {start_values(bins_, main, config_), linear_parameters(bins_, main, nominal_w, nominal_lam)}) {
+    double cost = 0.0;
+    if (!start || !polish_on_bins(main, *start, cost)) continue;
+    if (!best || cost < best_cost) {
+      best = start;
+      best_cost = cost;
+    }
+  }
+  if (!best) return;
+  const FitModel& m = active().model;
+  // The running estimate's basin, likewise polished on the bins, for a fair comparison
+  // in chi-square units of the bin means (sum n r^2 / sigma^2).
+  ParamVector here = main.convert(m, x_est_);
+  double current = 0.0;
+  if (!polish_on_bins(main, here, current)) return;
+  if (!((current - best_cost) / noise_variance() > 2.0)) return;
+  ParamVector candidate = m.convert(main, *best);
+  if (m.has_overtone()) {  // keep the overtone as fitted
+    for (Param p : {Param::over_cos, Param::over_sin, Param::over_damping, Param::over_omega}) {
+      candidate[m.index(p)] = x_est_[m.index(p)];
+    }
+  }
+  background().running = false;
+  start_pass(background(), m, candidate);
+  background().candidate = true;
+}
+
 void IncrementalFitter::try_start() {
   if (!bins_ready_ || store_.size() < kMinSamples) return;
   if (bins_.bin_s() != bin_s_at_last_try_) bins_at_last_try_ = 0;  // the bins merged
@@ -307,7 +421,9 @@ void IncrementalFitter::try_start() {
 
 void IncrementalFitter::maybe_find_overtone() {
   if (!config_.fit_overtone || !have_active_ || !solved_ || active().model.has_overtone()) return;
-  if (estimate_.state == FitState::acquiring) return;  // the main oscillation comes first
+  // A settled main fit is enough: the band lies far above w, so the residual of a rough
+  // main fit leaves it clean, and the overtone joins before the mean is reported.
+  if (!settled_) return;
   const std::int64_t n = store_.size();
   if (n < std::max(next_overtone_search_, kFirstOvertoneSearch)) return;
   next_overtone_search_ = 2 * n;  // geometric: bounded total work if there is none
@@ -367,7 +483,7 @@ void IncrementalFitter::update_report() {
   f.span_s = span;
   // Steadiness: new data move the optimum by ~sigma / sqrt(N) per frame. Entering
   // "estimating" takes kSteadyFrames frames in a row that move b and w by less than
-  // 0.5 sigma each (and a settled pass); staying takes less than 2 sigma per frame. A
+  // 0.5 sigma each (and a settled pass); staying takes less than 1 sigma per frame. A
   // fit that jumps (a short span's spurious minimum giving way) is not reported.
   const int ib = act.model.index(Param::mean);
   const int iw = act.model.index(Param::main_omega);
@@ -383,7 +499,9 @@ void IncrementalFitter::update_report() {
   steady_frames_ = steady ? steady_frames_ + 1 : 0;
   f.settled = determined_once_ ? steady : steady_frames_ >= kSteadyFrames;
   f.bias = bias_;
-  report(f, config_, estimate_);
+  static const DeterminationLimits entering;
+  static const DeterminationLimits staying = entering.relaxed(1.5);
+  report(f, config_, estimate_, determined_once_ ? staying : entering);
   determined_once_ = estimate_.state != FitState::acquiring;
   if (estimate_.state != FitState::estimating) {
     predicted_time_s_.reset();

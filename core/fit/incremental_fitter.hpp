@@ -76,6 +76,7 @@ class IncrementalFitter {
     std::int64_t cursor = 0;
     bool running = false;
     bool comparable = false;  ///< same model as the active pass: the gain-ratio test applies
+    bool candidate = false;   ///< fresh start values (another basin?): taken only if the cost is lower
     // Box's second-order bias: sum w J tr(C H_i) with C the covariance at the pass start.
     bool with_bias = false;
     ParamMatrix bias_covariance;
@@ -91,6 +92,9 @@ class IncrementalFitter {
   [[nodiscard]] const Pass& active() const { return passes_[static_cast<std::size_t>(active_)]; }
   bool solve_active();
   void try_start();
+  void try_other_basin();
+  bool polish_on_bins(const FitModel& model, ParamVector& x, double& cost) const;
+  [[nodiscard]] double bin_cost(const FitModel& model, const ParamVector& x) const;
   void maybe_find_overtone();
   void update_report();
   void reset_fit();
@@ -130,6 +134,7 @@ class IncrementalFitter {
   bool solved_ = false;
 
   int bins_at_last_try_ = 0;
+  int bins_at_last_basin_check_ = 0;
   double bin_s_at_last_try_ = 0.0;
   StartFailure start_failure_ = StartFailure::too_few_bins;
   bool restarted_ = false;  ///< the last fit was abandoned (out of range)

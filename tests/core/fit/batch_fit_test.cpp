@@ -116,17 +116,8 @@ TEST(BatchFit, PriorsSharpenAShortRun) {
 TEST(BatchFit, RobustLossRejectsMisreadsAndABump) {
   SeriesSpec spec = testing::gyro_spec(600.0, 0.02, 16);
   Series s = make_series(spec);
-  // 1 % misreads: the readout locks onto a scale tick 3..12 px (0.19..0.77 incr) away.
-  std::size_t misreads = 0;
-  for (std::size_t i = 50; i < s.u_incr.size(); i += 97) {
-    s.u_incr[i] += (i % 2 ? 1.0 : -1.0) * 0.064 * static_cast<double>(3 + i % 10);
-    ++misreads;
-  }
-  // A bump: the instrument is knocked at t = 300 s and rings down over ~4 s.
-  for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-    const double dt = s.t_s[i] - 300.0;
-    if (dt >= 0.0 && dt < 8.0) s.u_incr[i] += 0.8 * std::exp(-dt / 1.5) * std::cos(6.0 * dt);
-  }
+  const std::size_t misreads = testing::add_misreads(s, 50, 97);  // 1 %
+  testing::add_bump(s, 300.0);
   const auto cfg = FitConfig::defaults_for(MeasurementKind::gyro);
   const auto r = fit_batch(s.t_s, s.u_incr, cfg);
   ASSERT_TRUE(r.estimate.mean_incr) << r.estimate.criterion_text();

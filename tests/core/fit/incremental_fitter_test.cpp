@@ -142,15 +142,8 @@ TEST(IncrementalFitter, EqualsTheBatchFitAfterConvergenceOnTheGyroSet) {
 TEST(IncrementalFitter, RobustToMisreadsAndABump) {
   const SeriesSpec spec = testing::gyro_spec(700.0, 0.02, 24);
   Series s = make_series(spec);
-  std::size_t misreads = 0;
-  for (std::size_t i = 40; i < s.u_incr.size(); i += 89) {
-    s.u_incr[i] += (i % 2 ? 1.0 : -1.0) * 0.064 * static_cast<double>(3 + i % 10);
-    ++misreads;
-  }
-  for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-    const double dt = s.t_s[i] - 400.0;
-    if (dt >= 0.0 && dt < 8.0) s.u_incr[i] += 0.8 * std::exp(-dt / 1.5) * std::cos(6.0 * dt);
-  }
+  const std::size_t misreads = testing::add_misreads(s, 40, 89);
+  testing::add_bump(s, 400.0);
   IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::gyro));
   double worst_z = 0.0;
   testing::run(f, s, [&](std::size_t, const FitEstimate& e) {
