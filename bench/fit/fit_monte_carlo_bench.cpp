@@ -207,9 +207,10 @@ void accuracy(const Options& o) {
     }
     b_sum.push_back(r.b_sum), sb_sum.push_back(r.sb_sum), w_sum.push_back(r.w_sum), sw_sum.push_back(r.sw_sum);
     b_run.push_back(r.b_run), sb_run.push_back(r.sb_run), w_run.push_back(r.w_run), sw_run.push_back(r.sw_run);
-    b_bat.push_back(r.b_bat), sb_bat.push_back(r.sb_bat), w_bat.push_back(r.w_bat), sw_bat.push_back(r.sw_bat);
     crb_b2 += r.crb_b * r.crb_b;
     crb_w2 += r.crb_w * r.crb_w;
+    if (!r.with_batch) continue;
+    b_bat.push_back(r.b_bat), sb_bat.push_back(r.sb_bat), w_bat.push_back(r.w_bat), sw_bat.push_back(r.sw_bat);
     max_run_vs_batch =
         std::max({max_run_vs_batch, std::abs(r.b_run - r.b_bat) / r.sb_bat, std::abs(r.w_run - r.w_bat) / r.sw_bat});
     max_sum_vs_batch =

@@ -31,7 +31,7 @@ struct DeterminationLimits {
   /// Without a prior on w, the span must cover this many periods (of the fitted or the
   /// nominal period, whichever is longer): a shorter arc is fitted by a whole ridge of
   /// (b, A, w, lam) whose local covariance understates the uncertainty.
-  double min_span_periods = 0.2;
+  double min_span_periods = 0.25;
 
   /// The limits for staying determined: each loosened by `factor` (hysteresis, so that a
   /// estimate near a limit does not flicker between states).
