@@ -6,13 +6,14 @@
 // a linearisation point x0, solved from moment sums (NormalEquations) that grow by one
 // sample per frame. In the background a second set of sums is built at a newer point
 // x1 = the current estimate, a bounded number of stored samples per frame; when it has
-// caught up with the newest sample it replaces the first if the true cost went down
-// (a Levenberg-Marquardt gain-ratio test on the exact costs of both points), and the
-// next pass starts. The running estimate is therefore the least-squares optimum of all
-// data so far up to the (tiny, second-order) error of a step from a recent x0, and it
-// agrees with a batch fit of the same data. Start values come from the linear
-// prediction (44)-(47) on bin means (or from the priors); the overtone is found in the
-// residual spectrum once the main oscillation is determined, then fitted jointly.
+// caught up with the newest sample it replaces the first if the quadratic model
+// predicted the exact cost at x1 (a Levenberg-Marquardt test on the exact costs of both
+// points), and the next pass starts. The running estimate is therefore the least-squares
+// optimum of all data so far up to the (tiny, second-order) error of a step from a
+// recent x0, and it agrees with a batch fit of the same data. Start values come from the
+// linear prediction (44)-(47) on bin means (or from the priors), rechecked against other
+// basins during the first period; the overtone is found in the residual spectrum once
+// the main fit has settled, then fitted jointly.
 
 #include <array>
 #include <cstdint>
