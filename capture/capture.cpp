@@ -399,6 +399,7 @@ void Capture::run() {
   std::string last_error;
   last_ticket_at_ = last_summary_at_ = Clock::now();
   while (!stop_requested_.load()) {
+    loops_.fetch_add(1, std::memory_order_relaxed);
     // Ask the processing thread for a wake-up on release only while the driver is short
     // of buffers; otherwise returns are collected at the next frame. The flag is set
     // before the queue is looked at, and a release pushes before it looks at the flag:

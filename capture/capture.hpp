@@ -102,6 +102,10 @@ class Capture {
   [[nodiscard]] CaptureState state() const { return state_.load(); }
   [[nodiscard]] CaptureCounters counters() const;
   [[nodiscard]] CaptureInfo info() const;
+  /// Iterations of the capture thread's loop so far. It goes round at least once a
+  /// second (a frame, a poll timeout, a reopen attempt), so a count that stops moving
+  /// means a wedged thread: the daemon's watchdog reads it.
+  [[nodiscard]] std::uint64_t loop_count() const { return loops_.load(std::memory_order_relaxed); }
   /// CPU time the capture thread has used (CLOCK_THREAD_CPUTIME_ID of that thread).
   [[nodiscard]] double thread_cpu_s() const;
   /// The backend, e.g. to reach a FakeV4l2Device in tests.
@@ -148,6 +152,7 @@ class Capture {
   // Releases add 2. One word for both, so the read-modify-writes order them.
   std::atomic<std::uint32_t> return_signal_{1};
   std::atomic<CaptureState> state_{CaptureState::opening};
+  std::atomic<std::uint64_t> loops_{0};
 
   // Counters: each written by one thread.
   std::atomic<std::int64_t> delivered_{0};

@@ -53,6 +53,8 @@ struct ScaleConfig {
   double zero_px = 320.0;
   double px_per_incr = 15.625;
   int sign = +1;
+  /// Correct readings by the camera shift the tick comb shows (off: only flag it).
+  bool compensate_camera_shift = false;
 
   bool operator==(const ScaleConfig&) const = default;
 };
@@ -61,10 +63,10 @@ struct PointerConfig {
   enum class Polarity { dark, bright };
   std::array<int, 2> rows{240, 330};  ///< half-open image-row range [y0, y1) holding the pointer
   Polarity polarity = Polarity::dark;
-  // Optional readout tuning (issue 3).
-  int tracking_half_width_px = 40;  ///< half width of the search window around the predicted position
-  double min_contrast_dn = 10.0;    ///< a pointer shallower than this is "no pointer"
-  bool mask_ticks = true;           ///< exclude the scale's tick columns from the profile fit
+  // Optional readout tuning (issue 3, docs/readout.md).
+  int tracking_half_width_px = 12;    ///< half width of the search window around the last position
+  double min_contrast_dn = 10.0;      ///< a pointer shallower than this is "no pointer"
+  std::string tick_masking = "auto";  ///< "auto" | "on" | "off": leave tick columns out of the profile fit
 
   bool operator==(const PointerConfig&) const = default;
 };
@@ -137,11 +139,13 @@ struct CameraConfig {
   int width_px = 640;
   int height_px = 480;
   double fps = 25.0;
-  std::optional<double> exposure_ms;  ///< manual exposure; absent: leave the driver's value
-  std::optional<int> gain;            ///< manual gain in driver units; absent: leave it
-  int power_line_hz = 50;             ///< 0 (off), 50 or 60: anti-flicker filter
-  /// Automatic controls to switch off (each ruins a measurement in its own way).
-  std::vector<std::string> lock{"auto_exposure", "exposure_priority", "auto_gain", "auto_white_balance", "autofocus"};
+  std::optional<double> exposure_ms;   ///< manual exposure; absent: leave the driver's value
+  std::optional<int> gain;             ///< manual gain in driver units; absent: leave it
+  std::optional<int> white_balance_k;  ///< manual white balance temperature; absent: leave it
+  std::optional<int> focus;            ///< manual focus (focus_absolute, driver units); absent: leave it
+  int power_line_hz = 50;              ///< 0 (off), 50 or 60: anti-flicker filter
+  // Auto exposure, exposure priority, auto gain, auto white balance and autofocus are
+  // always switched off (capture/camera_controls.hpp): each ruins a measurement.
 
   bool operator==(const CameraConfig&) const = default;
 };

@@ -73,6 +73,7 @@ void read_scale(TomlSection s, Config& c) {
   } else {
     c.scale.sign = static_cast<int>(sign);
   }
+  s.boolean("compensate_camera_shift", c.scale.compensate_camera_shift);
   s.finish();
 }
 
@@ -100,7 +101,10 @@ void read_pointer(TomlSection s, Config& c) {
   s.integer("tracking_half_width_px", half_width, 4, 10000, "px either side of the predicted pointer column");
   c.pointer.tracking_half_width_px = static_cast<int>(half_width);
   s.number("min_contrast_dn", c.pointer.min_contrast_dn, {0.0, 65535.0, true}, "grey levels, DN");
-  s.boolean("mask_ticks", c.pointer.mask_ticks);
+  if (auto i = s.choice("tick_masking", {"auto", "on", "off"})) {
+    static constexpr const char* kMasking[] = {"auto", "on", "off"};
+    c.pointer.tick_masking = kMasking[*i];
+  }
   s.finish();
 }
 
@@ -247,32 +251,12 @@ void read_camera(TomlSection s, Config& c) {
   } else {
     c.camera.power_line_hz = static_cast<int>(power_line);
   }
-  if (const toml::node* n = s.node("lock")) {
-    static constexpr std::string_view kLockable[] = {"auto_exposure", "exposure_priority", "auto_gain",
-                                                     "auto_white_balance", "autofocus"};
-    const auto* array = n->as_array();
-    std::vector<std::string> lock;
-    bool ok = array != nullptr;
-    if (array != nullptr) {
-      for (const auto& element : *array) {
-        const auto* name = element.as_string();
-        if (name == nullptr ||
-            std::find(std::begin(kLockable), std::end(kLockable), name->get()) == std::end(kLockable) ||
-            std::find(lock.begin(), lock.end(), name->get()) != lock.end()) {
-          ok = false;
-          break;
-        }
-        lock.push_back(name->get());
-      }
-    }
-    if (ok) {
-      c.camera.lock = std::move(lock);
-    } else {
-      s.problem("lock", describe_value(*n) +
-                            ": expected an array of distinct names from \"auto_exposure\", \"exposure_priority\", "
-                            "\"auto_gain\", \"auto_white_balance\", \"autofocus\"");
-    }
-  }
+  std::int64_t white_balance = c.camera.white_balance_k.value_or(-1);
+  s.integer("white_balance_k", white_balance, 1000, 15000, "kelvin (v4l2-ctl -l shows the camera's range)");
+  if (white_balance >= 0) c.camera.white_balance_k = static_cast<int>(white_balance);
+  std::int64_t focus = c.camera.focus.value_or(-1);
+  s.integer("focus", focus, 0, 1 << 20, "driver units of focus_absolute");
+  if (focus >= 0) c.camera.focus = static_cast<int>(focus);
   s.finish();
 }
 

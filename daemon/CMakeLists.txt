@@ -12,9 +12,11 @@ add_library(gyrod_daemon STATIC
   led_pattern.cpp
   led_status.cpp
   log.cpp
+  measurement_pipeline.cpp
   measurement_set.cpp
   output_buffer.cpp
   pipeline_factory.cpp
+  pipeline_settings.cpp
   processing_loop.cpp
   publisher.cpp
   record_serializer.cpp
@@ -30,7 +32,7 @@ add_library(gyrod_daemon STATIC
 gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gyrod_daemon
-  PUBLIC gyrod_config gyrod_core ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC gyrod_config gyrod_core gyrod_capture gyrod_sim ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11)
 
 # The daemon executable.

@@ -1,12 +1,11 @@
 #include "daemon/pipeline_factory.hpp"
 
+#include "daemon/measurement_pipeline.hpp"
+
 namespace gyrod::daemon {
 
 std::unique_ptr<Pipeline> make_pipeline(const config::Config& config) {
-  throw PipelineUnavailable(std::string("the measurement pipeline (capture -> readout -> fitter) is not integrated in "
-                                        "this build yet, so there is nothing to measure the ") +
-                            config::to_string(config.source.kind) +
-                            " source with; gyrod --check-config works, measuring does not");
+  return std::make_unique<MeasurementPipeline>(config);
 }
 
 }  // namespace gyrod::daemon

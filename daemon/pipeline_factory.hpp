@@ -1,7 +1,6 @@
 #pragma once
-// The pipeline the shipped gyrod runs (capture -> readout -> fitter). Until it is
-// integrated, make_pipeline() throws PipelineUnavailable and gyrod says so and exits
-// 69: it never prints invented numbers.
+// The pipeline the shipped gyrod runs: capture -> readout -> fitter
+// (daemon/measurement_pipeline.hpp).
 
 #include "daemon/pipeline.hpp"
 

@@ -38,6 +38,8 @@ void write_frame(JsonWriter& w, const FrameRecord& frame) {
   w.field("t", frame.t_s);
   w.field("position", frame.position_incr);
   w.field("position_px", frame.position_px);
+  w.field("position_sigma", frame.position_sigma_incr);
+  w.field("camera_shift_px", frame.camera_shift_px);
   if (!frame.reason.empty()) w.field("reason", frame.reason);
   if (!frame.measurement.empty()) w.field("measurement", frame.measurement.view());
   if (frame.frames_lost) w.field("frames_lost", *frame.frames_lost);

@@ -63,13 +63,15 @@ struct FitFields {
 
 /// One frame's result: the FRAME record.
 struct FrameRecord {
-  std::int64_t seq = 0;                     ///< [seq] frame number since the source started; gaps: lost frames
-  std::optional<double> t_s;                ///< [t] s since the measurement's first frame; absent when idle
-  std::optional<double> position_incr;      ///< [position] pointer on the gyro scale
-  std::optional<double> position_px;        ///< [position_px] pointer's image column
-  std::string_view reason;                  ///< [reason] why there is no position; static storage only
-  std::optional<std::int64_t> frames_lost;  ///< [frames_lost] lost so far in this measurement
-  MeasurementId measurement;                ///< [measurement] id of the running measurement; empty when idle
+  std::int64_t seq = 0;                       ///< [seq] frame number since the source started; gaps: lost frames
+  std::optional<double> t_s;                  ///< [t] s since the measurement's first frame; absent when idle
+  std::optional<double> position_incr;        ///< [position] pointer on the gyro scale
+  std::optional<double> position_px;          ///< [position_px] pointer's image column
+  std::optional<double> position_sigma_incr;  ///< [position_sigma] 1-sigma of this frame's position
+  std::optional<double> camera_shift_px;      ///< [camera_shift_px] scale's shift in the image since the start
+  std::string_view reason;                    ///< [reason] why there is no position; static storage only
+  std::optional<std::int64_t> frames_lost;    ///< [frames_lost] lost so far in this measurement
+  MeasurementId measurement;                  ///< [measurement] id of the running measurement; empty when idle
   FitFields fit;
 };
 static_assert(std::is_trivially_copyable_v<FrameRecord>, "FrameRecord travels through the handoff by copy");

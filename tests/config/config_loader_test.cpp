@@ -66,7 +66,8 @@ fsync_interval_s = 0.25
 [camera]
 format = "GREY"
 exposure_ms = 8
-lock = ["auto_exposure"]
+white_balance_k = 4600
+focus = 12
 [measurement]
 autostart = false
 kind = "tracking"
@@ -105,7 +106,8 @@ latitude_deg = -33.9
   EXPECT_EQ(c.journal.fsync_interval_s, 0.25);
   EXPECT_EQ(c.camera.format, "GREY");
   EXPECT_EQ(c.camera.exposure_ms, 8.0);
-  EXPECT_EQ(c.camera.lock, std::vector<std::string>{"auto_exposure"});
+  EXPECT_EQ(c.camera.white_balance_k, 4600);
+  EXPECT_EQ(c.camera.focus, 12);
   EXPECT_EQ(c.measurement.autostart, false);
   EXPECT_EQ(c.measurement.kind, MeasurementKind::tracking);
   EXPECT_EQ(c.site.latitude_deg, -33.9);
@@ -188,10 +190,13 @@ TEST(ConfigLoader, SocketIsNeverWorldWritable) {
 
 TEST(ConfigLoader, CameraControls) {
   EXPECT_THAT(error_of("[camera]\npower_line_hz = 55\n"), HasSubstr("55 is not a mains frequency"));
-  EXPECT_THAT(error_of("[camera]\nlock = [\"auto_exposure\", \"auto_exposure\"]\n"), HasSubstr("camera.lock"));
-  EXPECT_THAT(error_of("[camera]\nlock = [\"zoom\"]\n"), HasSubstr("expected an array of distinct names"));
+  EXPECT_THAT(error_of("[camera]\nwhite_balance_k = 20\n"), HasSubstr("camera.white_balance_k"));
+  EXPECT_THAT(error_of("[camera]\nfocus = -3\n"), HasSubstr("camera.focus"));
+  EXPECT_THAT(error_of("[camera]\nlock = [\"auto_exposure\"]\n"), HasSubstr("unknown key"));
   EXPECT_THAT(error_of("[camera]\nformat = \"H264\"\n"), HasSubstr("expected one of \"GREY\", \"YUYV\", \"MJPG\""));
-  EXPECT_TRUE(parse_config("[camera]\nlock = []\n", "t").camera.lock.empty());
+  EXPECT_THAT(error_of("[pointer]\ntick_masking = \"sometimes\"\n"), HasSubstr("pointer.tick_masking"));
+  EXPECT_EQ(parse_config("[pointer]\ntick_masking = \"off\"\n", "t").pointer.tick_masking, "off");
+  EXPECT_TRUE(parse_config("[scale]\ncompensate_camera_shift = true\n", "t").scale.compensate_camera_shift);
 }
 
 TEST(ConfigLoader, AutostartDependsOnTheSourceUnlessSet) {

@@ -39,3 +39,11 @@ target_compile_definitions(daemon_e2e_test PRIVATE
 add_test(NAME daemon.systemd_units
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh $<TARGET_FILE:gyrod> ${GYROD_SOURCE_DIR})
 set_tests_properties(daemon.systemd_units PROPERTIES LABELS "daemon" SKIP_RETURN_CODE 77)
+
+# The shipped gyrod on simulated recordings (the acceptance checks' call).
+gyrod_add_gtest(daemon_replay_e2e_test
+  SOURCES gyrod_replay_e2e_test.cpp child_process.cpp
+  LIBS gyrod_daemon gyrod_capture gyrod_sim
+  LABELS threads)
+add_dependencies(daemon_replay_e2e_test gyrod)
+target_compile_definitions(daemon_replay_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")

@@ -1,6 +1,7 @@
-// gyrod end to end, as real processes: the shipped gyrod (which must refuse to measure
-// until the pipeline is integrated) and gyrod linked with the TEST FAKE pipeline,
-// driven over its real socket, its stdout, signals, sd_notify and its journal.
+// gyrod end to end, as real processes: gyrod linked with the TEST FAKE pipeline, driven
+// over its real socket, its stdout, signals, sd_notify and its journal (the daemon
+// around the pipeline), and the shipped gyrod's --check-config. The shipped gyrod's
+// measurements are tested in gyrod_replay_e2e_test.cpp.
 #include <fstream>
 #include <optional>
 #include <set>
@@ -86,16 +87,6 @@ class GyrodE2E : public ::testing::Test {
 
   TempDir dir_;
 };
-
-TEST_F(GyrodE2E, TheShippedGyrodRefusesToInventNumbers) {
-  ChildProcess gyrod(kShipped, {"--config", kExample, "--replay", dir_.path(), "--speed", "max", "--stdout"}, {},
-                     dir_ / "shipped");
-  const auto status = gyrod.wait(10s);
-  ASSERT_TRUE(status);
-  EXPECT_EQ(*status, 69);
-  EXPECT_EQ(gyrod.stdout_text(), "") << "printed records without a pipeline";
-  EXPECT_THAT(gyrod.stderr_text(), HasSubstr("not integrated"));
-}
 
 TEST_F(GyrodE2E, CheckConfig) {
   ChildProcess good(kShipped, {"--check-config", kExample}, {}, dir_ / "good");

@@ -1,0 +1,59 @@
+#pragma once
+// The pipeline the shipped gyrod runs: capture (camera, replay through the fake V4L2
+// device, or the simulator) -> lock-free frame queue -> pointer readout -> incremental
+// oscillation fit, one FrameRecord per frame. Runs on the daemon's processing thread;
+// the capture thread is the Capture's own.
+//
+// Real-time path (next()): one pop from the SPSC queue, the readout into a reading
+// owned here, one fitter sample, and the record filled in place: no allocation after
+// warm-up, no lock shared with the capture thread.
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "capture/capture.hpp"
+#include "capture/frame.hpp"
+#include "capture/open_capture.hpp"
+#include "core/fit/incremental_fitter.hpp"
+#include "core/readout/pointer_readout.hpp"
+#include "daemon/pipeline.hpp"
+
+namespace gyrod::daemon {
+
+class MeasurementPipeline final : public Pipeline {
+ public:
+  /// Maps and validates the configuration (InputError naming the key); opens nothing yet.
+  explicit MeasurementPipeline(const config::Config& config);
+  ~MeasurementPipeline() override;
+
+  void start(Heartbeat& heartbeat) override;
+  StepResult next(std::chrono::milliseconds timeout, PipelineFrame& out) override;
+  void begin_measurement(const MeasurementSetup& setup) override;
+  FitFields end_measurement() override;
+  [[nodiscard]] SourceState source_state() const override;
+  [[nodiscard]] std::string describe_source() const override;
+  void stop() override;
+
+ private:
+  void fill_reading(const capture::Frame& frame, FrameRecord& record);
+  void fill_fit(FrameRecord& record) const;
+
+  config::Config config_;
+  std::string source_;
+  capture::CaptureOptions options_;
+  core::readout::PointerReadout readout_;
+  core::readout::PointerReading reading_;
+  std::unique_ptr<capture::Capture> capture_;
+  Heartbeat* heartbeat_ = nullptr;
+  std::atomic<capture::CaptureState> capture_state_{capture::CaptureState::opening};
+
+  // The running measurement (processing thread only).
+  std::optional<core::fit::IncrementalFitter> fitter_;
+  std::optional<double> first_timestamp_s_;
+  double last_timestamp_s_ = 0.0;
+  bool have_last_timestamp_ = false;
+};
+
+}  // namespace gyrod::daemon

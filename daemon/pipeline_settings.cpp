@@ -1,0 +1,110 @@
+#include "daemon/pipeline_settings.hpp"
+
+#include "capture/pixel_format.hpp"
+#include "config/source_uri.hpp"
+
+namespace gyrod::daemon {
+
+namespace {
+
+capture::Pacing to_capture_pacing(const config::Pacing& pacing) {
+  switch (pacing.mode) {
+    case config::Pacing::Mode::max:
+      return capture::Pacing::as_fast_as_possible();
+    case config::Pacing::Mode::factor:
+      return capture::Pacing{capture::Pacing::Mode::timestamps, pacing.factor};
+    case config::Pacing::Mode::realtime:
+      break;
+  }
+  return capture::Pacing::realtime();
+}
+
+core::fit::MeasurementKind to_fit_kind(config::MeasurementKind kind) {
+  switch (kind) {
+    case config::MeasurementKind::tape_zero:
+      return core::fit::MeasurementKind::tape_zero;
+    case config::MeasurementKind::tracking:
+      return core::fit::MeasurementKind::tracking;
+    case config::MeasurementKind::gyro:
+      break;
+  }
+  return core::fit::MeasurementKind::gyro;
+}
+
+}  // namespace
+
+sim::SimulationParams simulation_params(const config::Config& config) {
+  sim::SimulationParams params;
+  sim::apply_signal_preset(params, config.sim.preset);
+  sim::apply_scene_preset(params.scene, config.sim.scene);
+  params.seed = config.sim.seed;
+  params.timing.duration_s = config.sim.duration_s;
+  params.timing.fps = config.sim.fps;
+  return params;
+}
+
+std::string capture_source(const config::Config& config) {
+  return config::to_uri(config.source);
+}
+
+capture::CaptureOptions capture_options(const config::Config& config) {
+  capture::CaptureOptions options;
+  const auto& camera = config.camera;
+  options.camera.format = capture::parse_pixel_format(camera.format, "camera.format");
+  options.camera.width_px = static_cast<std::uint32_t>(camera.width_px);
+  options.camera.height_px = static_cast<std::uint32_t>(camera.height_px);
+  options.camera.fps = camera.fps;
+  if (camera.exposure_ms) options.camera.controls.exposure_s = *camera.exposure_ms * 1e-3;
+  if (camera.gain) options.camera.controls.gain = *camera.gain;
+  if (camera.white_balance_k) options.camera.controls.white_balance_k = *camera.white_balance_k;
+  if (camera.focus) options.camera.controls.focus = *camera.focus;
+  options.camera.controls.power_line_hz = camera.power_line_hz;
+  if (config.source.kind == config::SourceConfig::Kind::sim) {
+    options.simulation = simulation_params(config);
+    options.pacing = to_capture_pacing(config.sim.speed);
+  } else {
+    options.pacing = to_capture_pacing(config.source.speed);
+  }
+  return options;
+}
+
+core::readout::ReadoutConfig readout_config(const config::Config& config) {
+  core::readout::ReadoutConfig r;
+  const bool sim = config.source.kind == config::SourceConfig::Kind::sim;
+  if (sim) {
+    const sim::SceneParams scene = simulation_params(config).scene;
+    r.scale = {scene.scale.zero_px, scene.scale.px_per_incr, scene.scale.sign};
+    r.pointer_rows = {scene.pointer_top_px, scene.pointer_bottom_px};
+    r.polarity = scene.polarity == sim::Polarity::bright_on_dark ? core::readout::Polarity::bright
+                                                                 : core::readout::Polarity::dark;
+  } else {
+    r.scale = {config.scale.zero_px, config.scale.px_per_incr, config.scale.sign};
+    r.pointer_rows = {config.pointer.rows[0], config.pointer.rows[1]};
+    r.polarity = config.pointer.polarity == config::PointerConfig::Polarity::bright ? core::readout::Polarity::bright
+                                                                                    : core::readout::Polarity::dark;
+  }
+  r.tuning.track_half_width_px = config.pointer.tracking_half_width_px;
+  r.tuning.min_contrast_dn = config.pointer.min_contrast_dn;
+  r.tuning.tick_masking = core::readout::parse_tick_masking(config.pointer.tick_masking, "pointer.tick_masking");
+  r.shift.compensate = config.scale.compensate_camera_shift;
+  core::readout::validate(r);
+  return r;
+}
+
+core::fit::FitConfig fit_config(const MeasurementSetup& setup, double frame_rate_hz) {
+  core::fit::FitConfig f = core::fit::FitConfig::defaults_for(to_fit_kind(setup.info.kind));
+  f.fit_drift = setup.model.drift;
+  f.fit_overtone = setup.model.overtone;
+  f.loss = setup.robust ? core::fit::RobustLoss::huber : core::fit::RobustLoss::none;
+  if (setup.model.omega_rad_s)
+    f.omega_prior_rad_s = core::fit::Prior{setup.model.omega_rad_s->value, setup.model.omega_rad_s->sigma};
+  if (setup.model.damping_per_s) {
+    f.damping_prior_per_s = core::fit::Prior{setup.model.damping_per_s->value, setup.model.damping_per_s->sigma};
+  }
+  f.target_mean_sigma_incr = setup.target_sigma_incr;
+  if (frame_rate_hz > 0.0) f.expected_frame_rate_hz = frame_rate_hz;
+  core::fit::validate(f);
+  return f;
+}
+
+}  // namespace gyrod::daemon

@@ -1,0 +1,182 @@
+// The shipped gyrod end to end, as the acceptance checks call it:
+//   gyrod --config FILE --replay DIR --speed max --stdout
+// on image-sequence directories rendered by the simulator (whose truth is known),
+// through the fake V4L2 device, the readout and the fitter. Also the built-in sim
+// source, SIGTERM, and bad replays.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <signal.h>
+
+#include "capture/image_sequence_writer.hpp"
+#include "sim/measurement_simulator.hpp"
+#include "tests/daemon/child_process.hpp"
+#include "tests/daemon/temp_dir.hpp"
+
+namespace gyrod::daemon {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing::ChildProcess;
+using ::testing::HasSubstr;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+const std::string kShipped = GYROD_BIN;
+
+std::vector<json> parse_ndjson(const std::string& text) {
+  std::vector<json> out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) out.push_back(json::parse(line));
+  return out;
+}
+
+struct Rendered {
+  std::vector<sim::SimulatedFrame> frames;
+  sim::SimulationParams params;
+};
+
+// Renders a simulated measurement into an image-sequence directory, as gyrosim does.
+Rendered render_sequence(const fs::path& dir, sim::SimulationParams params) {
+  sim::MeasurementSimulator simulator(params);
+  capture::image_sequence::Writer writer(dir, capture::image_sequence::ImageFormat::jpeg, 92);
+  Rendered out{{}, params};
+  cv::Mat image;
+  while (auto frame = simulator.next()) {
+    simulator.render(*frame, image);
+    writer.write(image, frame->sequence, frame->t_s);
+    out.frames.push_back(*frame);
+  }
+  return out;
+}
+
+std::string write_config(const fs::path& dir, const sim::SceneParams& scene, const std::string& extra = "") {
+  const fs::path path = dir / "gyrod.toml";
+  std::ofstream(path) << "[scale]\nzero_px = " << scene.scale.zero_px << "\npx_per_incr = " << scene.scale.px_per_incr
+                      << "\nsign = " << scene.scale.sign << "\n[pointer]\nrows = [" << scene.pointer_top_px << ", "
+                      << scene.pointer_bottom_px << "]\n"
+                      << extra;
+  return path;
+}
+
+class ShippedGyrod : public ::testing::Test {
+ protected:
+  TempDir dir_;
+};
+
+// A tape-zero measurement (period ~84 s) long enough for the fit to determine the mean.
+TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
+  sim::SimulationParams params;
+  sim::apply_signal_preset(params, "tape-zero");
+  params.timing.duration_s = 100.0;
+  params.timing.fps = 12.5;
+  params.timing.jitter_s = 0.002;
+  params.timing.drop_probability = 0.01;
+  params.seed = 11;
+  const Rendered truth = render_sequence(dir_ / "seq", params);
+  const std::string config = write_config(dir_.path(), params.scene, "[measurement]\nkind = \"tape-zero\"\n");
+
+  ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout"}, {},
+                     dir_ / "gyrod");
+  const auto status = gyrod.wait(120s);
+  ASSERT_TRUE(status) << "gyrod did not finish";
+  ASSERT_EQ(*status, 0) << gyrod.stderr_text();
+  const auto records = parse_ndjson(gyrod.stdout_text());
+  ASSERT_GE(records.size(), truth.frames.size() + 2);
+  EXPECT_EQ(records.front().at("class"), "VERSION");
+  EXPECT_EQ(records.back().at("class"), "SUMMARY");
+
+  // One FRAME per frame, in order, at the truth's times and positions.
+  std::size_t i = 0;
+  double sum_sq_px = 0.0;
+  for (const auto& r : records) {
+    if (r.at("class") != "FRAME") continue;
+    ASSERT_LT(i, truth.frames.size());
+    const auto& f = truth.frames[i++];
+    EXPECT_EQ(r.at("seq").get<std::int64_t>(), f.sequence);
+    EXPECT_NEAR(r.at("t").get<double>(), f.t_s, 1e-6);
+    ASSERT_TRUE(r.contains("position")) << r.dump();
+    const double error_px = r.at("position_px").get<double>() - f.true_pointer_x_px;
+    sum_sq_px += error_px * error_px;
+    EXPECT_NEAR(r.at("position").get<double>(), f.true_position_incr, 0.01);
+  }
+  EXPECT_EQ(i, truth.frames.size());
+  EXPECT_LT(std::sqrt(sum_sq_px / static_cast<double>(i)), 0.05) << "RMS readout error, px";
+
+  const json& summary = records.back();
+  EXPECT_EQ(summary.at("frames").get<std::int64_t>(), static_cast<std::int64_t>(truth.frames.size()));
+  EXPECT_EQ(summary.at("frames_lost").get<std::int64_t>(),
+            truth.frames.back().sequence + 1 - static_cast<std::int64_t>(truth.frames.size()));
+  ASSERT_TRUE(summary.contains("mean") && summary.contains("mean_sigma")) << summary.dump();
+  const double mean = summary.at("mean").get<double>();
+  const double sigma = summary.at("mean_sigma").get<double>();
+  EXPECT_GT(sigma, 0.0);
+  EXPECT_LT(sigma, 0.01);
+  EXPECT_LE(std::abs(mean - params.signal.mean_incr), 3.0 * sigma) << "mean " << mean << " +- " << sigma;
+  EXPECT_NEAR(summary.at("omega").get<double>(), params.signal.main.omega_rad_s,
+              3.0 * summary.at("omega_sigma").get<double>());
+}
+
+TEST_F(ShippedGyrod, FramesWithoutAPointerSayWhyAndCarryNoPosition) {
+  sim::SimulationParams params;
+  params.timing.duration_s = 4.0;
+  params.scene.pointer_depth = 0.0;  // the pointer is invisible
+  render_sequence(dir_ / "seq", params);
+  const std::string config = write_config(dir_.path(), params.scene);
+  ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout"}, {},
+                     dir_ / "gyrod");
+  ASSERT_EQ(gyrod.wait(60s), 0) << gyrod.stderr_text();
+  int frames = 0;
+  for (const auto& r : parse_ndjson(gyrod.stdout_text())) {
+    if (r.at("class") != "FRAME") continue;
+    ++frames;
+    EXPECT_FALSE(r.contains("position")) << r.dump();
+    EXPECT_FALSE(r.contains("mean")) << r.dump();
+    EXPECT_TRUE(r.contains("reason")) << r.dump();
+  }
+  EXPECT_EQ(frames, 101);
+}
+
+TEST_F(ShippedGyrod, ABadReplayIsNamedAndNothingIsMeasured) {
+  fs::create_directories(dir_ / "empty");
+  sim::SimulationParams params;
+  const std::string config = write_config(dir_.path(), params.scene);
+  ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "empty", "--speed", "max", "--stdout"}, {},
+                     dir_ / "gyrod");
+  const auto status = gyrod.wait(30s);
+  ASSERT_TRUE(status);
+  EXPECT_NE(*status, 0);
+  EXPECT_THAT(gyrod.stderr_text(), HasSubstr(dir_ / "empty"));
+  EXPECT_THAT(gyrod.stdout_text(), ::testing::Not(HasSubstr("FRAME")));
+}
+
+TEST_F(ShippedGyrod, TheBuiltInSimulatorRunsAndSigtermEndsWithASummary) {
+  const fs::path config = dir_ / "sim.toml";
+  std::ofstream(config) << "[source]\nuri = \"sim\"\n[sim]\nspeed = \"max\"\n";
+  ChildProcess gyrod(kShipped, {"--config", config, "--stdout"}, {}, dir_ / "gyrod");
+  // Wait until frames flow, then ask it to stop.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (gyrod.stdout_text().find("\"class\":\"FRAME\"") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+  }
+  gyrod.signal(SIGTERM);
+  ASSERT_EQ(gyrod.wait(30s), 0) << gyrod.stderr_text();
+  const auto records = parse_ndjson(gyrod.stdout_text());
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back().at("class"), "SUMMARY");
+  EXPECT_EQ(records.back().at("end"), "shutdown");
+  int with_position = 0;
+  for (const auto& r : records) with_position += r.at("class") == "FRAME" && r.contains("position");
+  EXPECT_GT(with_position, 0);
+}
+
+}  // namespace
+}  // namespace gyrod::daemon
