@@ -9,17 +9,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/gaussian_line.hpp"
 #include "sim/gaussian_table.hpp"
 
 namespace gyrod::sim {
 
 namespace {
 
-constexpr double kSqrt2Pi = 2.50662827463100050242;
-
-double normal_cdf(double z) {
-  return 0.5 * std::erfc(-z * 0.70710678118654752440);
-}
+using core::normal_cdf;
 
 void require(bool condition, const std::string& message) {
   if (!condition) {
@@ -65,12 +62,6 @@ float row_weight(int y, int top, int bottom, double blur_px) {
 }
 
 }  // namespace
-
-double DisplayRenderer::pixel_integrated_line(int column, double centre_px, double sigma_px) {
-  const double left = (column - 0.5 - centre_px) / sigma_px;
-  const double right = (column + 0.5 - centre_px) / sigma_px;
-  return sigma_px * kSqrt2Pi * (normal_cdf(right) - normal_cdf(left));
-}
 
 DisplayRenderer::DisplayRenderer(const SceneParams& scene) : scene_(scene) {
   validate(scene_);
@@ -162,7 +153,7 @@ void DisplayRenderer::update_scale_layers(double display_shift_px) {
     const int first = std::max(0, static_cast<int>(std::floor(centre - reach)));
     const int last = std::min(w - 1, static_cast<int>(std::ceil(centre + reach)));
     for (int x = first; x <= last; ++x) {
-      const auto v = static_cast<float>(tick_peak_scale_ * pixel_integrated_line(x, centre, tick_sigma_eff_px_));
+      const auto v = static_cast<float>(tick_peak_scale_ * core::pixel_integrated_line(x, centre, tick_sigma_eff_px_));
       ticks_all_[x] = std::min(1.0F, ticks_all_[x] + v);
       if (k % 5 == 0) {
         ticks_long_[x] = std::min(1.0F, ticks_long_[x] + v);
@@ -190,7 +181,7 @@ void DisplayRenderer::compute_pointer_profile(const FrameExposure& exposure) {
     const int first = std::max(0, static_cast<int>(std::floor(centre - reach)));
     const int last = std::min(w - 1, static_cast<int>(std::ceil(centre + reach)));
     for (int x = first; x <= last; ++x) {
-      pointer_profile_[x] += static_cast<float>(weight * pixel_integrated_line(x, centre, pointer_sigma_eff_px_));
+      pointer_profile_[x] += static_cast<float>(weight * core::pixel_integrated_line(x, centre, pointer_sigma_eff_px_));
     }
   }
 }

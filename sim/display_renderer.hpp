@@ -42,10 +42,6 @@ class DisplayRenderer {
 
   [[nodiscard]] const SceneParams& scene() const { return scene_; }
 
-  /// Pixel value of a line with peak-1 Gaussian cross-profile of width sigma_px centred
-  /// at centre_px, integrated over the pixel [column - 0.5, column + 0.5].
-  [[nodiscard]] static double pixel_integrated_line(int column, double centre_px, double sigma_px);
-
  private:
   void update_scale_layers(double display_shift_px);
   void compute_pointer_profile(const FrameExposure& exposure);

@@ -2,13 +2,13 @@
 
 #include <cmath>
 
+#include "core/gaussian_line.hpp"
+
 namespace gyrod::sim {
 
 namespace {
 
-double normal_cdf(double z) {
-  return 0.5 * std::erfc(-z / std::sqrt(2.0));
-}
+using core::normal_cdf;
 
 // Inverse of the normal CDF by Newton's method from a good start; exact to double
 // rounding for the probabilities used here (1/131072 .. 1 - 1/131072).

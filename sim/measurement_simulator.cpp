@@ -32,6 +32,7 @@ void validate(const TimingParams& t) {
   require(t.duration_s >= 0.0 && t.duration_s <= 48 * 3600.0, "duration_s must be in [0, 48 h]");
   require(t.exposure_s >= 0.0 && t.exposure_s <= 1.0 / t.fps, "exposure_s must be in [0, 1/fps]");
   require(t.jitter_s >= 0.0, "jitter_s must be >= 0");
+  require(t.timestamp_error_s >= 0.0, "timestamp_error_s must be >= 0");
   require(t.drop_probability >= 0.0 && t.drop_probability < 1.0, "drop_probability must be in [0, 1)");
 }
 
@@ -62,21 +63,25 @@ std::optional<SimulatedFrame> MeasurementSimulator::frame(std::int64_t sequence)
   }
   const auto& timing = params_.timing;
   double t = static_cast<double>(sequence) / timing.fps;
+  double reported = t;
   if (sequence > 0) {  // the first frame defines t = 0 and is never lost
     auto rng = frame_rng(params_.seed, sequence, Stream::timing);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     if (uniform(rng) < timing.drop_probability) {
       return std::nullopt;
     }
-    if (timing.jitter_s > 0.0) {
-      std::normal_distribution<double> jitter(0.0, timing.jitter_s);
-      const double limit = 0.4 / timing.fps;  // keeps timestamps strictly increasing
-      t += std::clamp(jitter(rng), -limit, limit);
-    }
+    // Each clamped to 0.2 frame, so instants and timestamps stay strictly increasing.
+    const double limit = 0.2 / timing.fps;
+    std::normal_distribution<double> standard(0.0, 1.0);
+    const double jitter = standard(rng);
+    const double error = standard(rng);
+    t += std::clamp(timing.jitter_s * jitter, -limit, limit);
+    reported = t + std::clamp(timing.timestamp_error_s * error, -limit, limit);
   }
   SimulatedFrame f;
   f.sequence = sequence;
-  f.t_s = t;
+  f.t_s = reported;
+  f.true_t_s = t;
   f.true_position_incr = params_.signal.position_at(t);
   f.display_shift_px = display_shift_at(t);
   f.true_pointer_x_px = pointer_column_px(f.true_position_incr, f.display_shift_px);
@@ -97,19 +102,19 @@ void MeasurementSimulator::render(const SimulatedFrame& frame, cv::Mat& out) {
   const auto& timing = params_.timing;
   const double ppi = params_.scene.scale.px_per_incr;
   // Enough instants across the exposure that the pointer moves <= 0.002 px between them.
-  const double speed_px_s = std::abs(params_.signal.velocity_at(frame.t_s)) * ppi;
+  const double speed_px_s = std::abs(params_.signal.velocity_at(frame.true_t_s)) * ppi;
   const int samples =
       std::clamp(static_cast<int>(std::ceil(speed_px_s * timing.exposure_s / 0.002)), 1, FrameExposure::kMaxSamples);
   FrameExposure exposure;
   exposure.sample_count = samples;
   for (int i = 0; i < samples; ++i) {
-    const double instant = frame.t_s + timing.exposure_s * ((i + 0.5) / samples - 0.5);
+    const double instant = frame.true_t_s + timing.exposure_s * ((i + 0.5) / samples - 0.5);
     exposure.pointer_x_px[i] = pointer_column_px(params_.signal.position_at(instant), display_shift_at(instant));
   }
   exposure.display_shift_px = frame.display_shift_px;
   const auto& scene = params_.scene;
   exposure.illumination_gain =
-      1.0 + scene.flicker_fraction * std::sin(2.0 * 3.14159265358979323846 * scene.flicker_hz * frame.t_s);
+      1.0 + scene.flicker_fraction * std::sin(2.0 * 3.14159265358979323846 * scene.flicker_hz * frame.true_t_s);
   exposure.noise_seed = frame_rng(params_.seed, frame.sequence, Stream::noise)();
   renderer_.render(exposure, out);
 }

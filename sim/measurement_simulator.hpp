@@ -16,8 +16,9 @@ namespace gyrod::sim {
 
 struct SimulatedFrame {
   std::int64_t sequence = 0;        ///< nominal frame index; a lost frame leaves a gap
-  double t_s = 0.0;                 ///< mid-exposure time since the first frame
-  double true_position_incr = 0.0;  ///< u(t) at mid-exposure
+  double t_s = 0.0;                 ///< the frame's timestamp as a camera reports it: true_t_s + its error
+  double true_t_s = 0.0;            ///< true mid-exposure time since the first frame
+  double true_position_incr = 0.0;  ///< u(true_t_s)
   double true_pointer_x_px = 0.0;   ///< image column of the pointer at mid-exposure (incl. camera shift)
   double display_shift_px = 0.0;    ///< camera shift at mid-exposure
 };

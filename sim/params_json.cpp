@@ -20,7 +20,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SceneParams, width_px, height_px
                                                 gradient, defocus_sigma_px, read_noise_dn, electrons_per_dn,
                                                 flicker_fraction, flicker_hz, jpeg_quality, camera_step_px,
                                                 camera_step_time_s, camera_drift_px_per_s)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TimingParams, fps, duration_s, exposure_s, jitter_s, drop_probability)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TimingParams, fps, duration_s, exposure_s, jitter_s, timestamp_error_s,
+                                                drop_probability)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SimulationParams, signal, scene, timing, seed)
 
 namespace {
@@ -49,6 +50,20 @@ void check_against(const nlohmann::json& patch, const nlohmann::json& reference,
   if (reference.is_number_integer() && !patch.is_number_integer()) {
     throw InputError("simulation parameter '" + path + "' must be an integer, not " + patch.dump());
   }
+  if (reference.is_number_unsigned() && !patch.is_number_unsigned()) {
+    throw InputError("simulation parameter '" + path + "' must be a non-negative integer, not " + patch.dump());
+  }
+}
+
+void check_round_trip(const nlohmann::json& patch, const nlohmann::json& parsed, const std::string& path) {
+  if (patch.is_object()) {
+    for (const auto& [key, value] : patch.items()) {
+      check_round_trip(value, parsed.at(key), path.empty() ? key : path + "." + key);
+    }
+  } else if (patch.is_string() && patch != parsed) {
+    throw InputError("simulation parameter '" + path + "' = " + patch.dump() + " is not one of its values" +
+                     (path == "scene.polarity" ? " (\"dark\" or \"bright\")" : ""));
+  }
 }
 
 }  // namespace
@@ -62,11 +77,16 @@ void apply_json(SimulationParams& params, const nlohmann::json& patch) {
   nlohmann::json current = params;
   check_against(patch, current, "");
   current.merge_patch(patch);
+  SimulationParams parsed;
   try {
-    params = current.get<SimulationParams>();
+    parsed = current.get<SimulationParams>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("simulation parameters: ") + e.what());
   }
+  // nlohmann maps an unknown enum string to the first value: a misspelt polarity would
+  // silently render the other scene. Every value must survive the round trip.
+  check_round_trip(patch, to_json(parsed), "");
+  params = parsed;
 }
 
 void apply_override(SimulationParams& params, const std::string& assignment) {

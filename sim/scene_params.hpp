@@ -67,8 +67,9 @@ struct TimingParams {
   double fps = 25.0;
   double duration_s = 900.0;
   double exposure_s = 0.02;
-  double jitter_s = 0.0;          ///< sigma of the timestamp jitter (clamped to 0.4 frame)
-  double drop_probability = 0.0;  ///< probability that a frame is lost (sequence gap)
+  double jitter_s = 0.0;           ///< sigma of irregular frame instants (clamped to 0.2 frame); timestamps stay true
+  double timestamp_error_s = 0.0;  ///< sigma of the reported timestamps' error (clamped to 0.2 frame)
+  double drop_probability = 0.0;   ///< probability that a frame is lost (sequence gap)
 };
 
 struct SimulationParams {

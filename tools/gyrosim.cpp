@@ -27,7 +27,8 @@ struct Options {
   std::string scene = "clean";
   double duration_s = -1.0;
   double fps = -1.0;
-  long long seed = -1;
+  std::uint64_t seed = 1;
+  bool seed_given = false;
   std::string size;
   std::string format = "png";
   int jpeg_quality = 90;
@@ -54,7 +55,7 @@ gyrod::sim::SimulationParams build_params(const Options& o) {
   }
   if (o.duration_s >= 0.0) p.timing.duration_s = o.duration_s;
   if (o.fps > 0.0) p.timing.fps = o.fps;
-  if (o.seed >= 0) p.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.seed_given) p.seed = o.seed;
   for (const auto& file : o.params_files) {
     std::ifstream in(file);
     if (!in) {
@@ -82,6 +83,13 @@ int run(const Options& o) {
   const auto format = o.format == "png"   ? image_sequence::ImageFormat::png
                       : o.format == "jpg" ? image_sequence::ImageFormat::jpeg
                                           : image_sequence::ImageFormat::pgm;
+  for (const char* mine : {"truth.csv", "sim.json"}) {
+    if (fs::exists(o.out / mine)) {
+      throw InputError((o.out / mine).string() +
+                       " already exists: choose an empty directory (an earlier simulation "
+                       "is never overwritten)");
+    }
+  }
   image_sequence::Writer writer(o.out, format, o.jpeg_quality);
 
   std::ofstream truth(o.out / "truth.csv");
@@ -100,7 +108,7 @@ int run(const Options& o) {
     simulator.render(*frame, image);
     const std::string name = writer.write(image, frame->sequence, frame->t_s);
     char row[128];
-    std::snprintf(row, sizeof row, "%s,%.6f,%.9f,%.6f\n", name.c_str(), frame->t_s, frame->true_position_incr,
+    std::snprintf(row, sizeof row, "%s,%.6f,%.9f,%.6f\n", name.c_str(), frame->true_t_s, frame->true_position_incr,
                   frame->true_pointer_x_px);
     truth << row;
     u_min = std::min(u_min, frame->true_position_incr);
@@ -155,7 +163,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration_s, "Measurement length in seconds (default 900)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--fps", o.fps, "Frame rate (default 25)")->check(CLI::PositiveNumber);
-  app.add_option("--seed", o.seed, "Random seed (default 1)")->check(CLI::NonNegativeNumber);
+  auto* seed = app.add_option("--seed", o.seed, "Random seed, 0 .. 2^64-1 (default 1)");
   app.add_option("--size", o.size, "Frame size WxH, e.g. 1280x720 (default 640x480)");
   app.add_option("--format", o.format, "Frame files: png (lossless), jpg or pgm")
       ->check(CLI::IsMember({"png", "jpg", "pgm"}))
@@ -168,6 +176,7 @@ int main(int argc, char** argv) {
   app.add_flag("--print-params", o.print_params, "Print the resulting parameters as JSON and exit");
   app.add_flag("-q,--quiet", o.quiet, "No progress on stderr");
   CLI11_PARSE(app, argc, argv);
+  o.seed_given = seed->count() > 0;
   if (!o.print_params && o.out.empty()) {
     std::cerr << "gyrosim: --out DIR is required (where to write the frames); see --help\n";
     return 2;

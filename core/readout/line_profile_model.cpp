@@ -6,17 +6,9 @@ namespace gyrod::core::readout {
 
 namespace {
 
-constexpr double kSqrt2Pi = 2.50662827463100050242;
-constexpr double kInvSqrt2 = 0.70710678118654752440;
-constexpr double kInvSqrt2Pi = 0.39894228040143267794;
-
-double normal_cdf(double z) {
-  return 0.5 * std::erfc(-z * kInvSqrt2);
-}
-
-double normal_pdf(double z) {
-  return kInvSqrt2Pi * std::exp(-0.5 * z * z);
-}
+using core::kSqrt2Pi;
+using core::normal_cdf;
+using core::normal_pdf;
 
 }  // namespace
 
@@ -27,12 +19,6 @@ double LineParams::contrast_dn(Polarity polarity, double x_ref) const {
     return (ground + slope * (centre_px - x_ref)) * strength;
   }
   return strength;
-}
-
-double pixel_integrated_line(double column, double centre_px, double sigma_px) {
-  const double left = (column - 0.5 - centre_px) / sigma_px;
-  const double right = (column + 0.5 - centre_px) / sigma_px;
-  return sigma_px * kSqrt2Pi * (normal_cdf(right) - normal_cdf(left));
 }
 
 void evaluate_line_model(const LineParams& p, Polarity polarity, double x_ref, int first_column, int count,

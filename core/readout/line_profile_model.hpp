@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/gaussian_line.hpp"
 #include "core/readout/readout_config.hpp"
 
 namespace gyrod::core::readout {
@@ -42,10 +43,8 @@ inline constexpr int kIndexStrength = 2;
 inline constexpr int kIndexCentre = 3;
 inline constexpr int kIndexSigma = 4;
 
-/// Pixel value of a peak-1 Gaussian line of width sigma_px centred at centre_px,
-/// integrated over the pixel [column - 1/2, column + 1/2] (sim::DisplayRenderer draws
-/// the pointer exactly so).
-[[nodiscard]] double pixel_integrated_line(double column, double centre_px, double sigma_px);
+/// The pixel-integrated line profile the simulator draws (core/gaussian_line.hpp).
+using core::pixel_integrated_line;
 
 /// Evaluates the model and its Jacobian over `count` consecutive columns starting at
 /// `first_column`. `shape` is beta(x) per column (dark polarity only; empty: 1).

@@ -217,7 +217,7 @@ bool PointerReadout::track(const cv::Mat& frame, PointerReading& out) {
   const auto c0 = static_cast<int>(std::lround(last_px_));
   const PixelRange centres = intersect({c0 - half, c0 + half + 1}, valid_);
   // Beyond the search, a band of columns the pointer is not on, to learn the background.
-  const int learn_reach = config_.tuning.learn_background ? background_exclusion_px() + 12 : 0;
+  const int learn_reach = learning_background() ? background_exclusion_px() + 12 : 0;
   const int span = std::max(half + reach, learn_reach);
   const PixelRange columns = intersect({c0 - span, c0 + span + 1}, valid_);
   if (centres.empty()) {

@@ -78,8 +78,9 @@ void validate(const ReadoutConfig& c) {
   require(c.pointer_rows.size() <= 4096, "pointer.rows", "spans more than 4096 rows");
   require(c.image_height_px == 0 || c.pointer_rows.end <= c.image_height_px, "pointer.rows",
           "must lie inside the image (y1 <= image height)");
-  require(c.pointer_columns.empty() || (c.pointer_columns.begin >= 0 && c.pointer_columns.size() >= 8),
-          "pointer.columns", "= [x0, x1] needs 0 <= x0 and x1 >= x0 + 8 (or leave it out for the full width)");
+  const bool columns_given = c.pointer_columns.begin != 0 || c.pointer_columns.end != 0;
+  require(!columns_given || (c.pointer_columns.begin >= 0 && c.pointer_columns.size() >= 8), "pointer.columns",
+          "= [x0, x1] needs 0 <= x0 and x1 >= x0 + 8 (or leave it out for the full width)");
   require(c.image_width_px == 0 || c.pointer_columns.empty() || c.pointer_columns.end <= c.image_width_px,
           "pointer.columns", "must lie inside the image (x1 <= image width)");
 
@@ -109,7 +110,8 @@ void validate(const ReadoutConfig& c) {
   require(finite(t.tick_detect_dn) && t.tick_detect_dn > 0.0, "pointer.tick_detect_dn", "must be > 0 DN");
 
   const ShiftMonitorConfig& s = c.shift;
-  require(s.tick_rows.empty() || s.tick_rows.begin >= 0, "scale.tick_rows",
+  const bool tick_rows_given = s.tick_rows.begin != 0 || s.tick_rows.end != 0;
+  require(!tick_rows_given || (s.tick_rows.begin >= 0 && s.tick_rows.end > s.tick_rows.begin), "scale.tick_rows",
           "= [y0, y1] needs 0 <= y0 < y1 (or leave it out)");
   require(s.tick_rows.empty() || c.image_height_px == 0 || s.tick_rows.end <= c.image_height_px, "scale.tick_rows",
           "must lie inside the image (y1 <= image height)");

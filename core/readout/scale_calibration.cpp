@@ -166,8 +166,7 @@ std::string_view name(ZeroSource source) {
   return "unknown";
 }
 
-PixelRange find_tick_rows(const cv::Mat& frame, Polarity polarity, double min_pitch_px, double max_pitch_px,
-                          double* pitch_px) {
+PixelRange find_tick_rows(const cv::Mat& frame, double min_pitch_px, double max_pitch_px, double* pitch_px) {
   require_frame(frame);
   const int min_lag = std::max(2, static_cast<int>(std::floor(min_pitch_px)));
   const int max_lag = max_lag_for(frame, max_pitch_px);
@@ -217,7 +216,6 @@ PixelRange find_tick_rows(const cv::Mat& frame, Polarity polarity, double min_pi
     }
     return energy > 0.0 ? std::max(s0, s1) / energy : 0.0;
   };
-  (void)polarity;
   const double limit = 0.5 * kPeriodicScore;
   int top = best_begin * kBlockRows;
   int bottom = (best_begin + best_size) * kBlockRows;
@@ -238,7 +236,7 @@ ScaleCalibration calibrate_scale(const cv::Mat& frame, const ScaleCalibrationOpt
   const int min_lag = std::max(2, static_cast<int>(std::floor(options.min_pitch_px)));
   const int max_lag = max_lag_for(frame, options.max_pitch_px);
   if (options.tick_rows.empty()) {
-    cal.tick_rows = find_tick_rows(frame, options.polarity, options.min_pitch_px, options.max_pitch_px, &pitch0);
+    cal.tick_rows = find_tick_rows(frame, options.min_pitch_px, options.max_pitch_px, &pitch0);
     if (cal.tick_rows.empty()) {
       throw InputError(
           "scale calibration: no rows with a regular comb of tick marks found; give the tick rows "

@@ -68,7 +68,7 @@ struct ScaleCalibration {
 /// The rows showing a regular comb of sharp vertical lines (all ticks): the largest run
 /// of 8-row blocks whose column profile is periodic, refined to rows. Empty if none.
 /// `pitch_px` receives the comb's approximate pitch.
-[[nodiscard]] PixelRange find_tick_rows(const cv::Mat& frame, Polarity polarity, double min_pitch_px,
-                                        double max_pitch_px, double* pitch_px = nullptr);
+[[nodiscard]] PixelRange find_tick_rows(const cv::Mat& frame, double min_pitch_px, double max_pitch_px,
+                                        double* pitch_px = nullptr);
 
 }  // namespace gyrod::core::readout

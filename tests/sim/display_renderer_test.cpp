@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/error.hpp"
+#include "core/gaussian_line.hpp"
 
 namespace gyrod::sim {
 namespace {
@@ -130,7 +131,7 @@ TEST(DisplayRenderer, PointerDepthAndRows) {
   renderer.render(still_pointer(320.0), image);
   const int inside = s.pointer_top_px + 10;
   // Centre pixel: 200 DN ground minus 0.5 * 200 * (pixel-integrated peak of sigma 1.2).
-  const double expected = 200.0 * (1.0 - 0.5 * DisplayRenderer::pixel_integrated_line(320, 320.0, 1.2));
+  const double expected = 200.0 * (1.0 - 0.5 * core::pixel_integrated_line(320, 320.0, 1.2));
   EXPECT_NEAR(image.at<std::uint8_t>(inside, 320), expected, 0.51);
   EXPECT_EQ(image.at<std::uint8_t>(s.pointer_top_px - 1, 320), 200);
   EXPECT_EQ(image.at<std::uint8_t>(s.pointer_bottom_px, 320), 200);
@@ -139,7 +140,7 @@ TEST(DisplayRenderer, PointerDepthAndRows) {
 
 TEST(DisplayRenderer, PixelIntegratedLineIntegratesToTheLineArea) {
   double total = 0.0;
-  for (int x = 280; x <= 360; ++x) total += DisplayRenderer::pixel_integrated_line(x, 320.37, 1.2);
+  for (int x = 280; x <= 360; ++x) total += core::pixel_integrated_line(x, 320.37, 1.2);
   EXPECT_NEAR(total, 1.2 * std::sqrt(2.0 * M_PI), 1e-9);
 }
 

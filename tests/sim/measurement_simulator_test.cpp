@@ -80,6 +80,24 @@ TEST(MeasurementSimulator, JitterKeepsTimestampsIncreasing) {
   EXPECT_NEAR(std::sqrt(sum_sq / n), 0.004, 0.0004);
 }
 
+TEST(MeasurementSimulator, TimestampErrorChangesTheReportedTimeNotTheTruth) {
+  SimulationParams p = short_run(200.0);
+  p.timing.timestamp_error_s = 0.003;
+  MeasurementSimulator sim(p);
+  double sum_sq = 0.0;
+  std::int64_t n = 0;
+  double previous = -1.0;
+  while (auto f = sim.next()) {
+    EXPECT_DOUBLE_EQ(f->true_t_s, static_cast<double>(f->sequence) / 25.0);  // no jitter: a regular grid
+    EXPECT_DOUBLE_EQ(f->true_position_incr, sim.params().signal.position_at(f->true_t_s));
+    EXPECT_GT(f->t_s, previous);
+    previous = f->t_s;
+    sum_sq += (f->t_s - f->true_t_s) * (f->t_s - f->true_t_s);
+    ++n;
+  }
+  EXPECT_NEAR(std::sqrt(sum_sq / static_cast<double>(n)), 0.003, 0.0003);
+}
+
 TEST(MeasurementSimulator, CameraStepAndDriftMoveTheImageNotTheReading) {
   SimulationParams p = short_run();
   p.scene.camera_step_px = 3.0;

@@ -41,6 +41,31 @@ grep -q "already exists" "$work/err" || fail "overwrite message: $(cat "$work/er
 if "$gyrosim" --out "$work/bad" --set scene.pointer_sigma=2 -q 2> "$work/err"; then fail "accepted bad key"; fi
 grep -q "scene.pointer_sigma" "$work/err" || fail "bad key message: $(cat "$work/err")"
 
+# A misspelt enum value or a negative seed is named, never silently replaced.
+if "$gyrosim" --out "$work/bad2" --set scene.polarity=brite -q 2> "$work/err"; then fail "accepted polarity=brite"; fi
+grep -q "scene.polarity" "$work/err" || fail "bad polarity message: $(cat "$work/err")"
+if "$gyrosim" --out "$work/bad3" --set seed=-5 -q 2> "$work/err"; then fail "accepted seed=-5"; fi
+grep -q "seed" "$work/err" || fail "bad seed message: $(cat "$work/err")"
+
+# A stray truth.csv is not overwritten either.
+mkdir -p "$work/stray" && echo keep > "$work/stray/truth.csv"
+if "$gyrosim" --out "$work/stray" --duration 1 -q 2> "$work/err"; then fail "overwrote truth.csv"; fi
+[ "$(cat "$work/stray/truth.csv")" = keep ] || fail "truth.csv changed"
+
+# Timestamp error: frames.csv carries the reported times, truth.csv the true ones.
+"$gyrosim" --out "$work/terr" --duration 2 --set timing.timestamp_error_s=0.003 -q > /dev/null
+python3 - "$work/terr" <<'PY'
+import csv, os, sys
+d = sys.argv[1]
+frames = list(csv.DictReader(open(os.path.join(d, "frames.csv"))))
+truth = list(csv.DictReader(open(os.path.join(d, "truth.csv"))))
+diffs = [float(f["t"]) - float(t["t"]) for f, t in zip(frames, truth)]
+assert diffs[0] == 0.0
+rms = (sum(x * x for x in diffs[1:]) / (len(diffs) - 1)) ** 0.5
+assert 0.002 < rms < 0.004, rms
+assert all(float(b["t"]) > float(a["t"]) for a, b in zip(frames, frames[1:]))
+PY
+
 # JPEG, other sizes, tape-zero preset.
 "$gyrosim" --out "$work/jpg" --duration 0.2 --format jpg --size 1280x720 --signal tape-zero -q > /dev/null
 [ "$(sed -n 2p "$work/jpg/frames.csv")" = "000000.jpg,0.000000" ] || fail "jpg names"

@@ -46,11 +46,27 @@ LineFitResult fit(const Profile& profile, Polarity polarity, double guess, doubl
   return fit_line_profile(rq);
 }
 
-TEST(LineProfileModel, MatchesTheSimulatorsPixelIntegration) {
+// The model the readout fits is the light the simulator puts on the sensor.
+TEST(LineProfileModel, MatchesWhatTheSimulatorRenders) {
+  sim::SceneParams scene;
+  scene.vignetting = 0.0;
+  scene.gradient = 0.0;
+  scene.tick_depth = 0.0;
+  scene.digits = false;
+  scene.pointer_sigma_px = 1.3;
+  sim::DisplayRenderer renderer(scene);
+  cv::Mat light;
   for (double centre : {100.0, 100.25, 100.5, 100.77}) {
-    for (int x = 95; x <= 106; ++x) {
-      EXPECT_NEAR(pixel_integrated_line(x, centre, 1.3), sim::DisplayRenderer::pixel_integrated_line(x, centre, 1.3),
-                  1e-12);
+    sim::FrameExposure exposure;
+    exposure.pointer_x_px[0] = centre;
+    renderer.render_irradiance(exposure, light);
+    const LineParams p{
+        .ground = scene.white_dn, .slope = 0.0, .strength = scene.pointer_depth, .centre_px = centre, .sigma_px = 1.3};
+    std::array<double, 12> value{};
+    evaluate_line_model(p, Polarity::dark, 100.0, 95, 12, {}, value, {});
+    for (int i = 0; i < 12; ++i) {
+      EXPECT_NEAR(value[static_cast<std::size_t>(i)], light.at<float>(scene.pointer_top_px + 5, 95 + i), 2e-4)
+          << "column " << 95 + i << ", centre " << centre;
     }
   }
 }

@@ -52,6 +52,10 @@ TEST(ReadoutConfig, EachBadFieldIsNamedByItsKey) {
        [](ReadoutConfig& c) {
          c.pointer_columns = {10, 12};
        }},
+      {"pointer.columns",
+       [](ReadoutConfig& c) {
+         c.pointer_columns = {400, 100};  // inverted: not "empty, the full width"
+       }},
       {"pointer.sigma_px", [](ReadoutConfig& c) { c.tuning.pointer_sigma_px = 0.1; }},
       {"pointer.track_half_width_px", [](ReadoutConfig& c) { c.tuning.track_half_width_px = 1; }},
       {"pointer.min_match_score", [](ReadoutConfig& c) { c.tuning.min_match_score = 1.5; }},
@@ -66,6 +70,10 @@ TEST(ReadoutConfig, EachBadFieldIsNamedByItsKey) {
       {"scale.tick_rows",
        [](ReadoutConfig& c) {
          c.shift.tick_rows = {-5, 10};
+       }},
+      {"scale.tick_rows",
+       [](ReadoutConfig& c) {
+         c.shift.tick_rows = {300, 200};  // inverted: not "the pointer rows"
        }},
       {"scale.shift_interval_frames", [](ReadoutConfig& c) { c.shift.interval_frames = 0; }},
       {"scale.shift_threshold_px", [](ReadoutConfig& c) { c.shift.threshold_px = 0.0; }},
