@@ -16,6 +16,12 @@ function(gyrod_add_gtest name)
   # A failing binary prints GoogleTest's per-case report (--output-on-failure).
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  if(GYROD_SANITIZE MATCHES "thread")
+    # Third-party suppressions only (see the file); the child processes a test starts
+    # (the shipped gyrod) inherit them.
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT
+      "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan-suppressions.txt")
+  endif()
 endfunction()
 
 # Where tests find the build's own tools and the source tree's test data.

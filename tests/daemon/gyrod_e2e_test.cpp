@@ -90,16 +90,16 @@ class GyrodE2E : public ::testing::Test {
 
 TEST_F(GyrodE2E, CheckConfig) {
   ChildProcess good(kShipped, {"--check-config", kExample}, {}, dir_ / "good");
-  EXPECT_EQ(good.wait(10s), 0);
+  EXPECT_EQ(good.wait(60s), 0);
   EXPECT_THAT(good.stdout_text(), HasSubstr(": ok"));
   const std::string bad = dir_ / "bad.toml";
   std::ofstream(bad) << "[socket]\nmode = 0o666\n[sim]\nspeed = \"warp\"\n";
   ChildProcess rejected(kShipped, {"--check-config", bad}, {}, dir_ / "bad");
-  EXPECT_EQ(rejected.wait(10s), 2);
+  EXPECT_EQ(rejected.wait(60s), 2);
   EXPECT_THAT(rejected.stderr_text(), HasSubstr(bad + ":2:8: socket.mode"));
   EXPECT_THAT(rejected.stderr_text(), HasSubstr(bad + ":4:9: sim.speed"));
   ChildProcess usage(kShipped, {"--speed", "warp"}, {}, dir_ / "usage");
-  EXPECT_EQ(usage.wait(10s), 2);
+  EXPECT_EQ(usage.wait(60s), 2);
   EXPECT_THAT(usage.stderr_text(), HasSubstr("speed 'warp' is not a pacing"));
 }
 
@@ -108,7 +108,7 @@ TEST_F(GyrodE2E, StdoutModeStreamsFramesAndEndsWithASummary) {
   const std::string config = write_config("[measurement]\nautostart = false\n");  // a stream starts one anyway
   auto gyrod = spawn({"--config", config, "--replay", dir_.path(), "--speed", "max", "--stdout"},
                      "fps=0,frames=300,lose_every=50,no_pointer_every=40");
-  ASSERT_EQ(gyrod->wait(30s), 0) << gyrod->stderr_text();
+  ASSERT_EQ(gyrod->wait(120s), 0) << gyrod->stderr_text();
   const auto out = records(gyrod->stdout_text());
   ASSERT_GE(out.size(), 303u);
   EXPECT_EQ(out.front().at("class"), "VERSION");
@@ -186,7 +186,7 @@ TEST_F(GyrodE2E, ClientsStartStopListAndExportOverTheSocket) {
   EXPECT_EQ(exported.at("set").at("scale_sign"), 1);
 
   gyrod->signal(SIGTERM);
-  EXPECT_EQ(gyrod->wait(10s), 0) << gyrod->stderr_text();
+  EXPECT_EQ(gyrod->wait(60s), 0) << gyrod->stderr_text();
   EXPECT_NE(::stat(socket_path().c_str(), &st), 0) << "the socket outlived gyrod";
   EXPECT_EQ(last_line(read_file(dir_ / "leds")), "heartbeat=0 pointer=0 converged=0 fault=0");
   // The journal holds the result, with the annotation.
@@ -202,12 +202,12 @@ TEST_F(GyrodE2E, SigtermEndsTheMeasurementCleanly) {
   request(c, R"({"class":"WATCH"})", "WATCH");
   ASSERT_TRUE(c.read_until("FRAME"));
   gyrod->signal(SIGTERM);
-  const auto summary = c.read_until("SUMMARY", 10000ms);
+  const auto summary = c.read_until("SUMMARY", 60000ms);
   ASSERT_TRUE(summary);
   EXPECT_EQ(summary->at("end"), "shutdown");
   EXPECT_FALSE(c.read(5000ms));
   EXPECT_TRUE(c.eof());
-  EXPECT_EQ(gyrod->wait(10s), 0);
+  EXPECT_EQ(gyrod->wait(60s), 0);
   EXPECT_THAT(gyrod->stderr_text(), HasSubstr("signal 15: stopping"));
   EXPECT_EQ(last_line(read_file(dir_ / "leds")), "heartbeat=0 pointer=0 converged=0 fault=0");
 }
@@ -223,7 +223,7 @@ TEST_F(GyrodE2E, SigkillMidMeasurementAndRestartRecoversTheJournal) {
     // journal.fsync_interval_s = 0.2: a second later, all that is certainly on disk.
     std::this_thread::sleep_for(1000ms);
     gyrod->signal(SIGKILL);
-    EXPECT_EQ(gyrod->wait(10s), 128 + SIGKILL);
+    EXPECT_EQ(gyrod->wait(60s), 128 + SIGKILL);
   }
   auto again = spawn({"--config", config}, "fps=200", {}, "second");
   TestClient c(socket_path());
@@ -237,7 +237,7 @@ TEST_F(GyrodE2E, SigkillMidMeasurementAndRestartRecoversTheJournal) {
   EXPECT_TRUE(r.at("mean").is_number()) << "the running fit of the last sync point";
   EXPECT_THAT(again->stderr_text(), HasSubstr("recovered measurement " + r.at("id").get<std::string>()));
   again->signal(SIGTERM);
-  EXPECT_EQ(again->wait(10s), 0);
+  EXPECT_EQ(again->wait(60s), 0);
 }
 
 // The pipeline never waits for a client: with one client stuck, 49 others get every
@@ -279,7 +279,7 @@ TEST_F(GyrodE2E, FiftyClientsOneStuck) {
   }
   for (std::size_t i = 0; i < 49; ++i) EXPECT_GT(next[i], 2000) << i;
   gyrod->signal(SIGTERM);
-  EXPECT_EQ(gyrod->wait(10s), 0);
+  EXPECT_EQ(gyrod->wait(60s), 0);
 }
 
 TEST_F(GyrodE2E, CameraUnplugAndReplugMidMeasurement) {
@@ -304,7 +304,7 @@ TEST_F(GyrodE2E, CameraUnplugAndReplugMidMeasurement) {
   EXPECT_THAT(leds, HasSubstr("fault=1")) << "the fault LED never lit while the camera was away";
   EXPECT_THAT(last_line(leds), HasSubstr("fault=0"));
   gyrod->signal(SIGTERM);
-  EXPECT_EQ(gyrod->wait(10s), 0);
+  EXPECT_EQ(gyrod->wait(60s), 0);
 }
 
 // sd_notify: READY, STATUS and WATCHDOG pings, which stop when processing wedges.
@@ -350,7 +350,7 @@ TEST_F(GyrodE2E, WatchdogIsFedOnlyWhileProcessingAdvances) {
   EXPECT_GT(last_ping, 1.0);
   EXPECT_LT(last_ping, 2.5);
   gyrod->signal(SIGKILL);  // wedged: SIGTERM cannot finish (systemd would SIGABRT it)
-  (void)gyrod->wait(10s);
+  (void)gyrod->wait(60s);
   EXPECT_THAT(gyrod->stderr_text(), HasSubstr("watchdog: processing did not advance"));
 }
 

@@ -150,7 +150,7 @@ TEST_F(ShippedGyrod, ABadReplayIsNamedAndNothingIsMeasured) {
   const std::string config = write_config(dir_.path(), params.scene);
   ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "empty", "--speed", "max", "--stdout"}, {},
                      dir_ / "gyrod");
-  const auto status = gyrod.wait(30s);
+  const auto status = gyrod.wait(120s);
   ASSERT_TRUE(status);
   EXPECT_NE(*status, 0);
   EXPECT_THAT(gyrod.stderr_text(), HasSubstr(dir_ / "empty"));
@@ -168,7 +168,7 @@ TEST_F(ShippedGyrod, TheBuiltInSimulatorRunsAndSigtermEndsWithASummary) {
     std::this_thread::sleep_for(50ms);
   }
   gyrod.signal(SIGTERM);
-  ASSERT_EQ(gyrod.wait(30s), 0) << gyrod.stderr_text();
+  ASSERT_EQ(gyrod.wait(120s), 0) << gyrod.stderr_text();
   const auto records = parse_ndjson(gyrod.stdout_text());
   ASSERT_FALSE(records.empty());
   EXPECT_EQ(records.back().at("class"), "SUMMARY");

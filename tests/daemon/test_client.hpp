@@ -15,18 +15,20 @@ namespace gyrod::daemon::testing {
 
 class TestClient {
  public:
-  /// Connects to `path`, retrying until `timeout` (the server may still be starting).
-  explicit TestClient(const std::string& path, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+  /// Connects to `path`, retrying until `timeout` (the server may still be starting;
+  /// a sanitised gyrod on a loaded machine takes many seconds to load its libraries).
+  /// Defaults are generous: they bound a hang, they never time the code under test.
+  explicit TestClient(const std::string& path, std::chrono::milliseconds timeout = std::chrono::milliseconds(60000));
 
   void send_line(const std::string& line);
   void send_raw(const std::string& bytes);
   /// The next line, or nullopt on timeout or EOF (eof() tells which).
-  std::optional<std::string> read_line(std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+  std::optional<std::string> read_line(std::chrono::milliseconds timeout = std::chrono::milliseconds(30000));
   /// The next record, parsed (fails the test on invalid JSON).
-  std::optional<nlohmann::json> read(std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+  std::optional<nlohmann::json> read(std::chrono::milliseconds timeout = std::chrono::milliseconds(30000));
   /// Reads until a record of `cls` arrives; nullopt on timeout or EOF.
   std::optional<nlohmann::json> read_until(const std::string& cls,
-                                           std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+                                           std::chrono::milliseconds timeout = std::chrono::milliseconds(30000));
   [[nodiscard]] bool eof() const { return eof_; }
   [[nodiscard]] int fd() const { return fd_.get(); }
   /// Reads what is available without waiting; returns complete lines consumed.
