@@ -56,7 +56,7 @@ class ResidualScaleHistogram {
   static constexpr int kMinExponent = -40;
   static constexpr int kOctaves = 60;
   static constexpr int kPerOctave = 16;
-  std::array<std::uint32_t, kOctaves * kPerOctave> bins_{};
+  std::array<std::uint32_t, std::size_t{kOctaves} * kPerOctave> bins_{};
   std::int64_t count_ = 0;
 };
 
