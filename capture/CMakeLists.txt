@@ -16,7 +16,9 @@ add_library(gyrod_capture STATIC
   sequence_tracker.cpp
   payload_check.cpp
   # the capture thread, the queue, decoding
+  buffer_lease.cpp
   capture.cpp
+  frame.cpp
   grey_decoder.cpp
   mjpeg_encoder.cpp
   turbojpeg_handle.cpp

@@ -4,8 +4,8 @@
 #include <cerrno>
 #include <cstring>
 
-#include <sys/eventfd.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "capture/monotonic_clock.hpp"
 #include "capture/payload_check.hpp"
@@ -81,43 +81,16 @@ nlohmann::json to_json(const CaptureInfo& info) {
   return j;
 }
 
-// ---- Frame -------------------------------------------------------------------------------
-
-Frame& Frame::operator=(Frame&& other) noexcept {
-  if (this != &other) {
-    release();
-    owner_ = std::exchange(other.owner_, nullptr);
-    generation_ = other.generation_;
-    index_ = other.index_;
-    slot_ = std::exchange(other.slot_, -1);
-    grey_ = std::move(other.grey_);
-    raw_ = other.raw_;
-    lost_ = other.lost_;
-  }
-  return *this;
-}
-
-void Frame::release() {
-  if (owner_ != nullptr) {
-    owner_->release(*this);
-    owner_ = nullptr;
-  }
-}
-
 // ---- Capture ------------------------------------------------------------------------------
 
 Capture::Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings)
-    : io_(std::move(io)),
+    : lease_(std::make_shared<BufferLease>(std::move(io), 4 * kMaxBuffers, kMaxBuffers + 2)),
+      io_(lease_->io()),
       settings_(std::move(settings)),
-      tickets_(kMaxBuffers + 4),
-      returns_(4 * kMaxBuffers),
-      wake_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-      slots_(kMaxBuffers + 2),
-      slot_busy_(kMaxBuffers + 2, false) {
+      tickets_(kMaxBuffers + 4) {
   validate(settings_.camera);
-  if (!wake_.valid()) throw SystemError(std::string("eventfd: ") + std::strerror(errno), errno);
   info_.source = settings_.source;
-  info_.backend = io_->describe();
+  info_.backend = io_.describe();
   thread_ = std::thread([this] { run(); });
 }
 
@@ -128,9 +101,9 @@ Capture::~Capture() {
 void Capture::stop() {
   if (!thread_.joinable()) return;
   stop_requested_.store(true);
-  const std::uint64_t one = 1;
-  [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
+  lease_->wake();
   thread_.join();
+  lease_->close();
 }
 
 CaptureCounters Capture::counters() const {
@@ -175,7 +148,7 @@ void Capture::set_state(CaptureState state, const std::string& reason) {
 }
 
 void Capture::open_session(bool reopen) {
-  auto camera = std::make_unique<V4l2Camera>(*io_, settings_.device_path, settings_.log);
+  auto camera = std::make_unique<V4l2Camera>(io_, settings_.device_path, settings_.log);
   if (reopen) set_state(CaptureState::reopening, "the device is back; configuring it again");
   const GrantedFormat granted = camera->negotiate(settings_.camera);
   const ControlReport controls = camera->lock_controls(settings_.camera.controls);
@@ -211,7 +184,7 @@ void Capture::lose_session(const std::string& reason) {
   camera_->stop_streaming();
   auto buffers = camera_->take_buffers();
   camera_.reset();  // closes the fd; frames still held keep their mappings
-  if (buffers && buffers->outstanding() > 0) retired_.push_back(std::move(buffers));
+  if (buffers && buffers->outstanding() > 0) lease_->retired().push_back(std::move(buffers));
   in_driver_.clear();
   in_driver_count_ = 0;
   ++losses_;
@@ -231,17 +204,18 @@ void Capture::requeue(std::uint32_t index) {
 }
 
 void Capture::drain_returns() {
-  Return r;
-  while (returns_.try_pop(r)) {
+  BufferLease::Return r;
+  auto& retired = lease_->retired();
+  while (lease_->take_return(r)) {
     if (camera_ && r.generation == generation_) {
       camera_->buffers().give_back(r.index);
       requeue(r.index);
       continue;
     }
-    for (auto it = retired_.begin(); it != retired_.end(); ++it) {
+    for (auto it = retired.begin(); it != retired.end(); ++it) {
       if ((*it)->generation() == r.generation) {
         (*it)->give_back(r.index);
-        if ((*it)->outstanding() == 0) retired_.erase(it);  // unmaps
+        if ((*it)->outstanding() == 0) retired.erase(it);  // unmaps
         break;
       }
     }
@@ -404,14 +378,10 @@ void Capture::run() {
     // of buffers; otherwise returns are collected at the next frame. The flag is set
     // before the queue is looked at, and a release pushes before it looks at the flag:
     // both are read-modify-writes of one word, so no return is missed.
-    if (!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers)) {
-      return_signal_.fetch_or(1U, std::memory_order_acq_rel);
-    } else {
-      return_signal_.fetch_and(~1U, std::memory_order_acq_rel);
-    }
+    lease_->want_wake_on_return(!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers));
     drain_returns();
     auto now = Clock::now();
-    if (!camera_ && !ended_ && !failed && now >= next_attempt && retired_.size() < kMaxRetiredSets) {
+    if (!camera_ && !ended_ && !failed && now >= next_attempt && lease_->retired().size() < kMaxRetiredSets) {
       try {
         open_session(ever_opened);
         ever_opened = true;
@@ -434,7 +404,7 @@ void Capture::run() {
       now = Clock::now();
     }
 
-    pollfd fds[2] = {{wake_.get(), POLLIN, 0}, {-1, POLLIN, 0}};
+    pollfd fds[2] = {{lease_->wake_fd(), POLLIN, 0}, {-1, POLLIN, 0}};
     const bool watch_device = camera_ && !ended_ && in_driver_count_ > 0;
     if (watch_device) fds[1].fd = camera_->fd();
     auto deadline = now + std::chrono::seconds(1);
@@ -446,7 +416,7 @@ void Capture::run() {
     deadline = std::min(deadline, last_ticket_at_ + kWakeInterval);
     const auto wait_ms =
         std::max<std::int64_t>(0, std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count());
-    const int r = io_->poll(fds, watch_device ? 2 : 1, static_cast<int>(wait_ms));
+    const int r = io_.poll(fds, watch_device ? 2 : 1, static_cast<int>(wait_ms));
     if (r < 0) {
       if (errno == EINTR) continue;
       lose_session(std::string("poll failed: ") + std::strerror(errno));
@@ -454,7 +424,7 @@ void Capture::run() {
     }
     if ((fds[0].revents & POLLIN) != 0) {
       std::uint64_t value = 0;
-      [[maybe_unused]] const auto n = ::read(wake_.get(), &value, sizeof value);
+      [[maybe_unused]] const auto n = ::read(lease_->wake_fd(), &value, sizeof value);
     }
     if (watch_device && fds[1].revents != 0) dequeue_all(fds[1].revents);
     now = Clock::now();
@@ -482,26 +452,16 @@ void Capture::run() {
     auto buffers = camera_->take_buffers();
     camera_.reset();
     if (buffers && buffers->outstanding() > 0) {
-      logf(settings_.log, LogLevel::error, "capture %s: stopped while processing still holds %d frames",
+      logf(settings_.log, LogLevel::info,
+           "capture %s: stopped while processing still holds %d frames; they stay mapped until released",
            settings_.device_path.c_str(), buffers->outstanding());
-      retired_.push_back(std::move(buffers));
+      lease_->retired().push_back(std::move(buffers));  // unmapped when the last frame goes
     }
   }
   if (!failed) set_state(CaptureState::stopped, "stopped");
 }
 
 // ---- processing side ------------------------------------------------------------------------
-
-void Capture::release(Frame& frame) {
-  if (frame.slot_ >= 0) slot_busy_[static_cast<std::size_t>(frame.slot_)] = false;
-  frame.slot_ = -1;
-  frame.grey_.release();
-  returns_.try_push({frame.generation_, frame.index_});  // sized for every buffer that can be out
-  if ((return_signal_.fetch_add(2U, std::memory_order_acq_rel) & 1U) != 0) {
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
-  }
-}
 
 PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
   frame.release();
@@ -523,26 +483,23 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       consumer_ended_ = true;
       return PopResult::ended;
     }
-    frame.owner_ = this;
+    frame.lease_ = lease_;  // a reference count, not an allocation
     frame.generation_ = ticket.generation;
     frame.index_ = ticket.index;
     frame.raw_ = ticket.raw;
     int slot = -1;
     if (ticket.raw.format.pixel_format != PixelFormat::grey) {
-      for (std::size_t i = 0; i < slot_busy_.size() && slot < 0; ++i) {
-        if (!slot_busy_[i]) slot = static_cast<int>(i);
-      }
+      slot = lease_->acquire_slot();
       if (slot < 0) {  // more frames held than buffers exist: cannot happen
         ++corrupt_decode_;
         frame.release();
         continue;
       }
-      slot_busy_[static_cast<std::size_t>(slot)] = true;
       frame.slot_ = slot;
     }
     cv::Mat unused;
-    const DecodeStatus status = decoder_.decode(
-        ticket.raw.format, ticket.raw.bytes, slot >= 0 ? slots_[static_cast<std::size_t>(slot)] : unused, frame.grey_);
+    const DecodeStatus status =
+        decoder_.decode(ticket.raw.format, ticket.raw.bytes, slot >= 0 ? lease_->slot(slot) : unused, frame.grey_);
     if (status != DecodeStatus::ok) {
       ++corrupt_decode_;
       frame.release();

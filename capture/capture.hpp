@@ -30,6 +30,7 @@
 #include <opencv2/core/mat.hpp>
 #include <pthread.h>
 
+#include "capture/buffer_lease.hpp"
 #include "capture/camera_config.hpp"
 #include "capture/capture_state.hpp"
 #include "capture/device_io.hpp"
@@ -88,7 +89,8 @@ class Capture {
   Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings);
   Capture(const Capture&) = delete;
   Capture& operator=(const Capture&) = delete;
-  /// stop(). Frames still held then point into unmapped memory: release them first.
+  /// stop(). Frames still held stay readable (they share the buffers' lease); their
+  /// buffers are unmapped when the last of them is released.
   ~Capture();
 
   /// Stops the thread and closes the device; idempotent.
@@ -109,10 +111,9 @@ class Capture {
   /// CPU time the capture thread has used (CLOCK_THREAD_CPUTIME_ID of that thread).
   [[nodiscard]] double thread_cpu_s() const;
   /// The backend, e.g. to reach a FakeV4l2Device in tests.
-  [[nodiscard]] DeviceIo& device() { return *io_; }
+  [[nodiscard]] DeviceIo& device() { return lease_->io(); }
 
  private:
-  friend class Frame;
   using Clock = std::chrono::steady_clock;
 
   struct Ticket {
@@ -121,10 +122,6 @@ class Capture {
     std::uint64_t generation = 0;
     std::uint32_t index = 0;
     RawBuffer raw;
-  };
-  struct Return {
-    std::uint64_t generation = 0;
-    std::uint32_t index = 0;
   };
 
   // Capture thread.
@@ -139,18 +136,13 @@ class Capture {
   void set_state(CaptureState state, const std::string& reason);
   void log_summary(bool force);
 
-  // Processing thread.
-  void release(Frame& frame);
-
-  std::unique_ptr<DeviceIo> io_;
+  // The device, the mappings, the return path and the decode slots: shared with every
+  // Frame handed out, so frames may outlive the Capture. First: destroyed last.
+  std::shared_ptr<BufferLease> lease_;
+  DeviceIo& io_;
   CaptureSettings settings_;
   FrameQueue<Ticket> tickets_;
-  FrameQueue<Return> returns_;
-  UniqueFd wake_;  // eventfd: a returned buffer or stop() wakes the capture thread
   std::atomic<bool> stop_requested_{false};
-  // Bit 0: the driver is short of buffers, so a release must wake the capture thread.
-  // Releases add 2. One word for both, so the read-modify-writes order them.
-  std::atomic<std::uint32_t> return_signal_{1};
   std::atomic<CaptureState> state_{CaptureState::opening};
   std::atomic<std::uint64_t> loops_{0};
 
@@ -171,7 +163,6 @@ class Capture {
 
   // Capture thread only.
   std::unique_ptr<V4l2Camera> camera_;
-  std::vector<std::unique_ptr<MappedBuffers>> retired_;
   std::vector<bool> in_driver_;
   int in_driver_count_ = 0;
   FrameFormat format_;
@@ -192,8 +183,6 @@ class Capture {
 
   // Processing thread only.
   GreyDecoder decoder_;
-  std::vector<cv::Mat> slots_;
-  std::vector<bool> slot_busy_;
   bool consumer_ended_ = false;
 
   std::thread thread_;  // last: started once everything above exists

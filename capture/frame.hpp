@@ -2,9 +2,12 @@
 // A frame on the processing thread: an 8-bit grey view, the pipeline's sequence number
 // and timestamp, the frames lost so far, and the raw buffer (for recordings). Move-only;
 // it holds a driver buffer, which goes back to the driver when the frame is released
-// or destroyed. Release frames on the thread that pops them, before the Capture dies.
+// or destroyed. Release frames on the thread that pops them. A frame may outlive its
+// Capture: it shares the buffers' lease, so its pixels stay mapped until it is gone
+// (the buffer then no longer goes back to any driver).
 
 #include <cstdint>
+#include <memory>
 
 #include <opencv2/core/mat.hpp>
 
@@ -13,6 +16,7 @@
 namespace gyrod::capture {
 
 class Capture;
+class BufferLease;
 
 class Frame {
  public:
@@ -23,7 +27,7 @@ class Frame {
   Frame& operator=(const Frame&) = delete;
   ~Frame() { release(); }
 
-  [[nodiscard]] bool valid() const { return owner_ != nullptr; }
+  [[nodiscard]] bool valid() const { return lease_ != nullptr; }
   /// CV_8UC1; rows may be padded (step >= cols). Valid until release().
   [[nodiscard]] const cv::Mat& grey() const { return grey_; }
   /// Rebased: 0 for the first frame of the capture; gaps are lost frames.
@@ -40,7 +44,7 @@ class Frame {
 
  private:
   friend class Capture;
-  Capture* owner_ = nullptr;
+  std::shared_ptr<BufferLease> lease_;
   std::uint64_t generation_ = 0;
   std::uint32_t index_ = 0;
   int slot_ = -1;

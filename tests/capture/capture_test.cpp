@@ -434,6 +434,46 @@ TEST(Capture, AFrameHeldAcrossAnUnplugStaysReadable) {
   EXPECT_FALSE(rest.empty());
 }
 
+TEST(Capture, FramesThatOutliveTheirCaptureStayReadableAndReleaseQuietly) {
+  for (const auto format : {PixelFormat::grey, PixelFormat::mjpeg}) {
+    Rig s;
+    s.frames = 50;
+    s.settings.camera.buffer_count = 4;
+    if (format == PixelFormat::mjpeg) {
+      s.device.formats = {PixelFormat::mjpeg};
+      s.device.mjpeg_quality = 100;
+    }
+    auto fc = start(s);
+    Frame first;
+    Frame second;
+    ASSERT_EQ(fc.capture->pop(first, std::chrono::seconds(5)), PopResult::frame);
+    Frame scratch;
+    ASSERT_EQ(fc.capture->pop(scratch, std::chrono::seconds(5)), PopResult::frame);
+    second = std::move(scratch);
+    fc.capture.reset();  // stops the thread and closes the device; the frames keep their buffers
+    for (const Frame* f : {&first, &second}) {
+      ASSERT_TRUE(f->valid());
+      const std::int64_t index = f->sequence();  // max pacing, no faults: the source's frame index
+      if (format == PixelFormat::grey) {
+        EXPECT_EQ(PatternSource::index_of(f->grey()), index);
+      }
+      int worst = 0;
+      for (int y = 8; y < 48; y += 7) {
+        for (int x = 0; x < 64; x += 5) {
+          worst = std::max(worst, std::abs(f->grey().at<std::uint8_t>(y, x) - PatternSource::pixel(index, x, y)));
+        }
+      }
+      EXPECT_LE(worst, format == PixelFormat::grey ? 0 : 8) << to_string(format);
+      if (format == PixelFormat::grey) {
+        EXPECT_EQ(f->raw().bytes[8 * 64 + 20], PatternSource::pixel(index, 20, 8));
+      }
+    }
+    first.release();  // a late release: nothing to hand back to, the other frame still reads
+    EXPECT_FALSE(first.valid());
+    EXPECT_EQ(second.grey().at<std::uint8_t>(30, 40), PatternSource::pixel(second.sequence(), 40, 30));
+  }  // the last frame unmaps the buffers
+}
+
 TEST(Capture, AQueueErrorIsTreatedAsALossAndRecovered) {
   Rig s;
   s.frames = 100;
