@@ -65,6 +65,7 @@ FakeV4l2Device::FakeV4l2Device(std::unique_ptr<FrameSource> source, FakeDeviceCo
   }
   format_ = default_format();
   fault_done_.assign(config_.faults.size(), false);
+  if (config_.pacing.mode == Pacing::Mode::timestamps) pacing_log_.reserve(kPacingLogSize);
   driver_ = std::thread([this] { driver_loop(); });
 }
 
@@ -621,6 +622,11 @@ FakeDeviceStats FakeV4l2Device::stats() const {
   return stats_;
 }
 
+std::vector<PacedDelivery> FakeV4l2Device::pacing_log() const {
+  const std::lock_guard lock(mutex_);
+  return pacing_log_;
+}
+
 std::optional<std::int32_t> FakeV4l2Device::control_value(std::uint32_t id) const {
   const std::lock_guard lock(mutex_);
   return controls_.value(id);
@@ -757,6 +763,8 @@ void FakeV4l2Device::driver_loop() {
   SourceFrame staged;
   bool have_staged = false;
   std::int64_t staged_index = -1;
+  Clock::time_point staged_due{};  // timestamps pacing
+  bool paced = false;
   while (!stopping_) {
     const auto now = Clock::now();
     if (!connected_ && replug_at_ && now >= *replug_at_) {
@@ -844,6 +852,8 @@ void FakeV4l2Device::driver_loop() {
         ++stats_.frames_dropped;
         continue;
       }
+      staged_due = due;
+      paced = true;
     } else if (!can_deliver || queued_.empty()) {
       wait(std::nullopt);
       continue;
@@ -871,6 +881,12 @@ void FakeV4l2Device::driver_loop() {
       continue;
     }
     fill(staged, payload, error_flag);
+    if (paced && anchor_ && pacing_log_.size() < kPacingLogSize) {
+      using Seconds = std::chrono::duration<double>;
+      pacing_log_.push_back(
+          {staged_index, Seconds(staged_due - *anchor_).count(), Seconds(Clock::now() - staged_due).count()});
+    }
+    paced = false;
     have_staged = false;
   }
 }

@@ -61,6 +61,15 @@ struct FakeDeviceConfig {
   std::uint32_t max_buffers = 32;
 };
 
+/// One frame delivered under timestamps pacing: when the schedule said, and how late the
+/// driver thread actually filled it. Lets tests check the schedule exactly and the
+/// wall clock only from below (a loaded machine makes frames late, never early).
+struct PacedDelivery {
+  std::int64_t source_index = 0;
+  double due_s = 0.0;   ///< after the first frame, by the timestamps and the speed factor (stalls included)
+  double late_s = 0.0;  ///< filled this long after it was due (>= 0)
+};
+
 struct FakeDeviceStats {
   std::int64_t frames_read = 0;       ///< taken from the source
   std::int64_t frames_delivered = 0;  ///< put into buffers (error-flagged ones included)
@@ -92,6 +101,9 @@ class FakeV4l2Device final : public DeviceIo {
   [[nodiscard]] std::optional<std::int32_t> control_value(std::uint32_t id) const;
   [[nodiscard]] const FakeDeviceConfig& config() const { return config_; }
   [[nodiscard]] FrameFormat source_format() const { return native_; }
+  /// Timestamps pacing: the first kPacingLogSize deliveries (a test's view of the schedule).
+  [[nodiscard]] std::vector<PacedDelivery> pacing_log() const;
+  static constexpr std::size_t kPacingLogSize = 4096;
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -183,6 +195,7 @@ class FakeV4l2Device final : public DeviceIo {
   Clock::duration pause_{};  // stalls push the schedule back
   std::optional<Clock::time_point> stall_until_;
   FakeDeviceStats stats_;
+  std::vector<PacedDelivery> pacing_log_;  // reserved once: no allocation while streaming
   bool stopping_ = false;
 
   // Driver thread scratch (outside the lock).

@@ -234,19 +234,28 @@ TEST(Capture, WithoutMonotonicTimestampsTheDequeueTimeIsUsedAndSaidSo) {
 }
 
 TEST(Capture, RealtimePacingFollowsTheTimestampsAndTheSpeedFactor) {
-  for (const double speed : {1.0, 2.0}) {
+  // The schedule is checked exactly from the device's own record; the wall clock only
+  // from below (a loaded machine delivers late, never early), so slowness cannot fail it.
+  for (const double speed : {0.5, 4.0}) {
     Rig s;
     s.frames = 21;
     s.fps = 100.0;  // 0.2 s of recording
     s.device.pacing = {Pacing::Mode::timestamps, speed};
-    s.settings.overflow = OverflowPolicy::drop_newest;
-    auto fc = start(s);
+    s.settings.overflow = OverflowPolicy::block;
+    s.settings.camera.buffer_count = 24;  // more than frames: the device never finds its queue empty
     const auto t0 = Clock::now();
+    auto fc = start(s);
     const auto sequences = collect(*fc.capture);
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     EXPECT_EQ(sequences, iota(21));
-    EXPECT_GE(elapsed, 0.2 / speed * 0.9) << speed;
-    EXPECT_LT(elapsed, 0.2 / speed * 3.0 + 0.1) << speed;
+    const auto log = fc.device->pacing_log();
+    ASSERT_EQ(log.size(), 21U) << speed;
+    for (std::size_t n = 0; n < log.size(); ++n) {
+      EXPECT_EQ(log[n].source_index, static_cast<std::int64_t>(n));
+      EXPECT_NEAR(log[n].due_s, 0.01 * static_cast<double>(n) / speed, 1e-6) << speed << " frame " << n;
+      EXPECT_GE(log[n].late_s, 0.0);
+    }
+    EXPECT_GE(elapsed, 0.2 / speed) << speed;
   }
 }
 

@@ -396,7 +396,11 @@ TEST_F(FakeDeviceTest, RealtimePacingDropsFramesWhenNoBufferIsQueued) {
   fd_ = device_->open("/dev/video0", O_RDWR | O_NONBLOCK);
   ASSERT_EQ(queue_all(2), 2U);
   ASSERT_EQ(streamon(), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // 20 frames due, 2 buffers
+  // Wait for the drops themselves, not for a time: a starved driver thread drops late.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (device_->stats().frames_dropped < 10 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   std::vector<std::uint32_t> sequences;
   while (true) {
     v4l2_buffer b{};
@@ -407,8 +411,8 @@ TEST_F(FakeDeviceTest, RealtimePacingDropsFramesWhenNoBufferIsQueued) {
   ASSERT_GE(sequences.size(), 3U);
   EXPECT_EQ(sequences[0], 0U);
   EXPECT_EQ(sequences[1], 1U);
-  EXPECT_GT(sequences[2], 10U);  // the frames due meanwhile were lost: a sequence gap
-  EXPECT_GT(device_->stats().frames_dropped, 8);
+  EXPECT_GE(sequences[2], 12U);  // frames 2..11 at least were lost meanwhile: a sequence gap
+  EXPECT_GE(device_->stats().frames_dropped, 10);
 }
 
 TEST_F(FakeDeviceTest, NonMonotonicTimestampsAndClockTimestampsAreOptions) {

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capture/fake_v4l2_device.hpp"
 #include "capture/image_sequence_reader.hpp"
 #include "capture/image_sequence_writer.hpp"
 #include "capture/open_capture.hpp"
@@ -131,14 +132,20 @@ TEST(ImageSequence, RealtimePacingWithASpeedFactorFollowsFramesCsv) {
   }
   CaptureOptions options;
   options.pacing = Pacing::parse("5");
-  auto capture = open_capture("replay:" + dir.path().string(), options);
   const auto t0 = std::chrono::steady_clock::now();
+  auto capture = open_capture("replay:" + dir.path().string(), options);
   std::int64_t n = 0;
   drain(*capture, 20.0, [&](const Frame&) { ++n; });
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(n, 11);
-  EXPECT_GE(elapsed, 0.18);
-  EXPECT_LT(elapsed, 1.0);
+  // The schedule exactly, the wall clock only from below: a slow machine cannot fail this.
+  const auto log = dynamic_cast<FakeV4l2Device&>(capture->device()).pacing_log();
+  ASSERT_EQ(log.size(), 11U);
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    EXPECT_NEAR(log[k].due_s, 0.1 * static_cast<double>(k) / 5.0, 1e-6) << k;
+    EXPECT_GE(log[k].late_s, 0.0);
+  }
+  EXPECT_GE(elapsed, 1.0 / 5.0);
 }
 
 TEST(VideoFile, AnyVideoOpenCvReadsReplaysAsGrey) {
