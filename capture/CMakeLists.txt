@@ -23,6 +23,7 @@ add_library(gyrod_capture STATIC
   mjpeg_encoder.cpp
   turbojpeg_handle.cpp
   pixel_format.cpp
+  timestamp_source.cpp
   log.cpp
   open_capture.cpp
   # frame sources for the fake device, recordings

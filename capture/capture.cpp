@@ -66,7 +66,8 @@ nlohmann::json to_json(const CaptureInfo& info) {
                  {"size_image", f.size_image},
                  {"fps", info.granted.fps},
                  {"buffers", info.buffers},
-                 {"driver_timestamps", info.driver_timestamps}};
+                 {"driver_timestamps", info.driver_timestamps},
+                 {"timestamp_source", to_string(info.timestamp_source)}};
   auto controls = nlohmann::json::array();
   for (const auto& c : info.controls.controls) {
     nlohmann::json x = {{"id", c.id}, {"name", c.name}, {"present", c.present}};
@@ -260,6 +261,14 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
     const std::lock_guard lock(info_mutex_);
     info_.driver_timestamps = false;
   }
+  const TimestampSource source = driver_clock ? timestamp_source(buffer.flags) : TimestampSource::dequeue_time;
+  if (source != last_timestamp_source_) {  // rare: once per session, or a driver that changes its mind
+    logf(settings_.log, LogLevel::info, "capture %s: timestamps mark the %s", settings_.device_path.c_str(),
+         std::string(to_string(source)).c_str());
+    last_timestamp_source_ = source;
+    const std::lock_guard lock(info_mutex_);
+    info_.timestamp_source = source;
+  }
   const auto step =
       tracker_.next(buffer.sequence, static_cast<double>(t_us) * 1e-6, driver_clock == last_clock_driver_);
   last_clock_driver_ = driver_clock;
@@ -302,6 +311,7 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
   ticket.raw.driver_timestamp_usec = buffer.timestamp.tv_usec;
   ticket.raw.sequence = step.sequence;
   ticket.raw.timestamp_us = t_us;
+  ticket.raw.timestamp_source = source;
   buffers.lend(index);
   if (!tickets_.try_push(ticket)) {  // cannot happen: the queue holds more than all buffers
     buffers.give_back(index);

@@ -75,6 +75,7 @@ struct CaptureInfo {
   ControlReport controls;
   std::uint32_t buffers = 0;
   bool driver_timestamps = true;  ///< false: the driver's timestamps are not MONOTONIC; dequeue time used
+  TimestampSource timestamp_source = TimestampSource::unknown;  ///< what the latest frame's timestamp marks
   bool valid = false;
 };
 
@@ -169,6 +170,7 @@ class Capture {
   std::uint64_t generation_ = 0;
   SequenceTracker tracker_;
   bool last_clock_driver_ = true;
+  TimestampSource last_timestamp_source_ = TimestampSource::unknown;
   bool timestamp_fallback_logged_ = false;
   bool ended_ = false;
   Clock::time_point last_frame_at_{};

@@ -745,7 +745,11 @@ void FakeV4l2Device::fill(const SourceFrame& frame, std::span<const std::uint8_t
   std::memcpy(b.memory->data(), payload.data(), n);
   b.info = {};
   b.info.bytesused = static_cast<std::uint32_t>(n);
-  b.info.flags = config_.monotonic_timestamps ? frame.timestamp_flags : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN;
+  // The flags say what the time is: the source's own, or (clock) when the frame was complete.
+  const std::uint32_t source_flags = config_.timestamps == FakeTimestamps::source
+                                         ? frame.timestamp_flags
+                                         : timestamp_flags(TimestampSource::end_of_frame);
+  b.info.flags = config_.monotonic_timestamps ? source_flags : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN;
   if (error_flag) b.info.flags |= V4L2_BUF_FLAG_ERROR;
   b.info.sequence = static_cast<std::uint32_t>(static_cast<std::uint64_t>(frame.sequence) + config_.sequence_base);
   const std::int64_t t_us = config_.timestamps == FakeTimestamps::source ? frame.timestamp_us : monotonic_now_us();

@@ -33,13 +33,14 @@
 #include "capture/log.hpp"
 #include "capture/mjpeg_encoder.hpp"
 #include "capture/pacing.hpp"
+#include "capture/timestamp_source.hpp"
 #include "capture/unique_fd.hpp"
 
 namespace gyrod::capture {
 
 enum class FakeTimestamps {
   source,  ///< the source's own times (a replay keeps its recording's timestamps)
-  clock,   ///< CLOCK_MONOTONIC when the buffer is filled, like a live camera
+  clock,   ///< CLOCK_MONOTONIC when the buffer is filled, like a live camera (flagged TSTAMP_SRC_EOF)
 };
 
 struct FakeDeviceConfig {

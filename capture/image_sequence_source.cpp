@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -45,7 +46,7 @@ bool ImageSequenceSource::next(SourceFrame& frame) {
     }
     frame.sequence = entries[index].sequence;
     frame.timestamp_us = std::llround(entries[index].t_s * 1e6);
-    frame.timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+    frame.timestamp_flags = timestamp_flags(TimestampSource::mid_exposure);  // frames.csv's convention
     return true;
   }
   return false;

@@ -6,6 +6,7 @@
 #include <span>
 
 #include "capture/pixel_format.hpp"
+#include "capture/timestamp_source.hpp"
 
 namespace gyrod::capture {
 
@@ -18,6 +19,7 @@ struct RawBuffer {
   std::int64_t driver_timestamp_usec = 0;
   std::int64_t sequence = 0;      ///< rebased: 0 for the first frame of the capture
   std::int64_t timestamp_us = 0;  ///< the time the pipeline uses (the driver's, or the dequeue time if it had none)
+  TimestampSource timestamp_source = TimestampSource::unknown;  ///< what timestamp_us marks
 };
 
 }  // namespace gyrod::capture

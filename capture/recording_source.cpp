@@ -1,5 +1,6 @@
 #include "capture/recording_source.hpp"
 
+#include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -52,7 +53,9 @@ bool RecordingSource::next(SourceFrame& frame) {
     frame.bytes.swap(pending_payload_);
     frame.sequence = pending_.sequence;
     frame.timestamp_us = pending_.timestamp_us;
-    frame.timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+    // The recorded flags say what the recorded time is; a time the capture took at
+    // dequeue (the driver's clock was not MONOTONIC) is replayed as that, not as the driver's.
+    frame.timestamp_flags = timestamp_flags(timestamp_source(pending_.flags));
     return true;
   }
 }

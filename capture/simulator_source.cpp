@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "capture/timestamp_source.hpp"
+
 namespace gyrod::capture {
 
 SimulatorSource::SimulatorSource(const sim::SimulationParams& params) : simulator_(params) {
@@ -25,7 +27,7 @@ bool SimulatorSource::next(SourceFrame& frame) {
   }
   frame.sequence = f->sequence;
   frame.timestamp_us = std::llround(f->t_s * 1e6);
-  frame.timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+  frame.timestamp_flags = timestamp_flags(TimestampSource::mid_exposure);  // the simulator's t_s
   return true;
 }
 

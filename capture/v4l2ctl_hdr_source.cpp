@@ -4,6 +4,7 @@
 
 #include <arpa/inet.h>
 
+#include "capture/timestamp_source.hpp"
 #include "capture/turbojpeg_handle.hpp"
 #include "core/error.hpp"
 
@@ -86,7 +87,7 @@ bool V4l2CtlHdrSource::next(SourceFrame& frame) {
   }
   frame.sequence = index_;
   frame.timestamp_us = std::llround(static_cast<double>(index_) * 1e6 / fps_);
-  frame.timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+  frame.timestamp_flags = timestamp_flags(TimestampSource::unknown);  // nominal: the file has no times
   ++index_;
   return true;
 }

@@ -6,6 +6,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -50,7 +51,7 @@ bool VideoFileSource::next(SourceFrame& frame) {
     }
     frame.sequence = index;
     frame.timestamp_us = std::llround(static_cast<double>(index) * 1e6 / fps_);
-    frame.timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+    frame.timestamp_flags = timestamp_flags(TimestampSource::unknown);  // nominal: index / fps
     return true;
   }
 }

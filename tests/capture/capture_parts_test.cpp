@@ -9,6 +9,7 @@
 #include "capture/payload_check.hpp"
 #include "capture/pixel_format.hpp"
 #include "capture/sequence_tracker.hpp"
+#include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -150,6 +151,24 @@ TEST(OpenCapture, ReplayOfSomethingMissingOrUnreadableFailsAtOnce) {
   EXPECT_THROW((void)open_capture("replay:/nonexistent/gyrod", options), InputError);
   EXPECT_THROW((void)open_capture("replay:/etc/hostname", options), InputError);  // not a video either
   EXPECT_THROW((void)open_capture("replay:/tmp", options), InputError);           // no frames.csv
+}
+
+TEST(TimestampSource, FlagsSayWhatTheTimeIsAndRoundTrip) {
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE),
+            TimestampSource::start_of_exposure);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_EOF),
+            TimestampSource::end_of_frame);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN | V4L2_BUF_FLAG_TSTAMP_SRC_SOE),
+            TimestampSource::dequeue_time);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_COPY), TimestampSource::dequeue_time);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | 0x00040000U), TimestampSource::unknown);
+  for (const auto s : {TimestampSource::start_of_exposure, TimestampSource::end_of_frame, TimestampSource::mid_exposure,
+                       TimestampSource::dequeue_time, TimestampSource::unknown}) {
+    const std::uint32_t flags = timestamp_flags(s) | V4L2_BUF_FLAG_ERROR;
+    EXPECT_EQ(timestamp_source(flags), s) << to_string(s);
+    EXPECT_EQ(flags & V4L2_BUF_FLAG_TIMESTAMP_MASK, static_cast<std::uint32_t>(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC));
+  }
+  EXPECT_EQ(to_string(TimestampSource::mid_exposure), "mid_exposure");
 }
 
 TEST(PixelFormat, NamesAndFourccs) {

@@ -219,18 +219,44 @@ TEST(Capture, WithoutMonotonicTimestampsTheDequeueTimeIsUsedAndSaidSo) {
   s.frames = 10;
   s.device.monotonic_timestamps = false;
   LogCollector log;
-  auto fc = start(s, &log);
   timespec before{};
-  clock_gettime(CLOCK_MONOTONIC, &before);
+  clock_gettime(CLOCK_MONOTONIC, &before);  // before the capture starts: no frame can be older
   const double t0 = static_cast<double>(before.tv_sec) + static_cast<double>(before.tv_nsec) * 1e-9;
+  auto fc = start(s, &log);
   double previous = 0.0;
   drain(*fc.capture, 10.0, [&](const Frame& f) {
-    EXPECT_GE(f.timestamp_s(), t0 - 0.01);
+    EXPECT_GE(f.timestamp_s(), t0 - 1e-6);
     EXPECT_GE(f.timestamp_s(), previous);
+    EXPECT_EQ(f.raw().timestamp_source, TimestampSource::dequeue_time);
     previous = f.timestamp_s();
   });
   EXPECT_TRUE(log.contains("not MONOTONIC")) << log.dump();
   EXPECT_FALSE(fc.capture->info().driver_timestamps);
+  EXPECT_EQ(fc.capture->info().timestamp_source, TimestampSource::dequeue_time);
+  EXPECT_EQ(to_json(fc.capture->info())["format"]["timestamp_source"], "dequeue_time");
+}
+
+TEST(Capture, TheTimestampSourceIsWhatTheBufferFlagsSay) {
+  struct Case {
+    FakeTimestamps timestamps;
+    TimestampSource expected;
+  };
+  for (const Case c : {Case{FakeTimestamps::source, TimestampSource::start_of_exposure},  // PatternSource: SOE
+                       Case{FakeTimestamps::clock, TimestampSource::end_of_frame}}) {
+    Rig s;
+    s.frames = 5;
+    s.device.timestamps = c.timestamps;
+    LogCollector log;
+    auto fc = start(s, &log);
+    std::int64_t n = 0;
+    drain(*fc.capture, 10.0, [&](const Frame& f) {
+      ++n;
+      EXPECT_EQ(f.raw().timestamp_source, c.expected);
+    });
+    EXPECT_EQ(n, 5);
+    EXPECT_EQ(fc.capture->info().timestamp_source, c.expected);
+    EXPECT_TRUE(log.contains(std::string(to_string(c.expected)))) << log.dump();
+  }
 }
 
 TEST(Capture, RealtimePacingFollowsTheTimestampsAndTheSpeedFactor) {

@@ -85,6 +85,7 @@ TEST(ImageSequence, ASimulatorDirectoryReplaysEveryFrameInOrderWithItsTimes) {
     EXPECT_EQ(f.sequence(), numbers[i]);
     EXPECT_EQ(f.raw().timestamp_us, std::llround(times[i] * 1e6));
     EXPECT_NEAR(f.timestamp_s(), times[i], 1e-6);
+    EXPECT_EQ(f.raw().timestamp_source, TimestampSource::mid_exposure);  // frames.csv's t, said so
     EXPECT_EQ(PatternSource::index_of(f.grey()), numbers[i]);
     EXPECT_EQ(cv::norm(f.grey(), pattern_image(numbers[i]), cv::NORM_INF), 0.0);
     ++i;
@@ -95,6 +96,7 @@ TEST(ImageSequence, ASimulatorDirectoryReplaysEveryFrameInOrderWithItsTimes) {
   EXPECT_EQ(c.sequence_gaps, 3);  // the lost frames stay visible
   EXPECT_EQ(c.queue_drops, 0);
   EXPECT_EQ(capture->state(), CaptureState::ended);
+  EXPECT_EQ(capture->info().timestamp_source, TimestampSource::mid_exposure);
 }
 
 TEST(ImageSequence, JpegAndPgmFramesWithFreeNamesUseTheRowOrder) {

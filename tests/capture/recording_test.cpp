@@ -227,6 +227,7 @@ TEST(Recording, ALiveCaptureRecordedReplaysBitForBit) {
     const Seen& s = live[i++];
     EXPECT_EQ(f.sequence(), s.sequence);
     EXPECT_EQ(f.raw().timestamp_us, s.timestamp_us);
+    EXPECT_EQ(f.raw().timestamp_source, TimestampSource::start_of_exposure);  // as recorded
     EXPECT_EQ(f.frames_lost(), s.lost);
     ASSERT_EQ(f.raw().bytes.size(), s.raw.size());
     EXPECT_EQ(std::memcmp(f.raw().bytes.data(), s.raw.data(), s.raw.size()), 0);
