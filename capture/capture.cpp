@@ -20,6 +20,8 @@ constexpr std::size_t kMaxRetiredSets = 2;
 constexpr auto kWakeInterval = std::chrono::milliseconds(500);  // idle consumer wake-ups
 constexpr auto kPopSlice = std::chrono::milliseconds(200);      // see FrameQueue's clock caveat
 constexpr auto kSummaryInterval = std::chrono::seconds(10);
+constexpr auto kPollBackoffInitial = std::chrono::milliseconds(10);  // poll itself fails (not EINTR) ...
+constexpr auto kPollBackoffMax = std::chrono::milliseconds(500);     // ... doubling up to this: never a spin
 
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
@@ -88,7 +90,8 @@ Capture::Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings)
     : lease_(std::make_shared<BufferLease>(std::move(io), 4 * kMaxBuffers, kMaxBuffers + 2)),
       io_(lease_->io()),
       settings_(std::move(settings)),
-      tickets_(kMaxBuffers + 4) {
+      // Every buffer of the session and of the retired ones still unread, one wake, the end.
+      tickets_((kMaxRetiredSets + 1) * kMaxBuffers + 2) {
   validate(settings_.camera);
   info_.source = settings_.source;
   info_.backend = io_.describe();
@@ -154,13 +157,8 @@ void Capture::open_session(bool reopen) {
   const GrantedFormat granted = camera->negotiate(settings_.camera);
   const ControlReport controls = camera->lock_controls(settings_.camera.controls);
   for (const auto& p : controls.problems) logf(settings_.log, LogLevel::warning, "camera controls: %s", p.c_str());
-  camera->start_streaming(settings_.camera.buffer_count, ++generation_);
-  const auto count = static_cast<std::uint32_t>(camera->buffers().size());
-  if (count > kMaxBuffers) {
-    throw SystemError(settings_.device_path + ": the driver granted " + std::to_string(count) + " buffers, more than " +
-                          std::to_string(kMaxBuffers),
-                      0);
-  }
+  camera->start_streaming(settings_.camera.buffer_count, kMaxBuffers, ++generation_);
+  const auto count = static_cast<std::uint32_t>(camera->buffers().size());  // <= kMaxBuffers: the queue's size
   in_driver_.assign(count, true);
   in_driver_count_ = static_cast<int>(count);
   format_ = granted.format;
@@ -313,7 +311,7 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
   ticket.raw.timestamp_us = t_us;
   ticket.raw.timestamp_source = source;
   buffers.lend(index);
-  if (!tickets_.try_push(ticket)) {  // cannot happen: the queue holds more than all buffers
+  if (!tickets_.try_push(ticket)) {  // cannot happen: room for all buffers of all sets, one wake and the end
     buffers.give_back(index);
     ++queue_drops_;
     requeue(index);
@@ -381,6 +379,7 @@ void Capture::run() {
   bool ever_opened = false;
   bool failed = false;
   std::string last_error;
+  auto poll_backoff = std::chrono::milliseconds(0);
   last_ticket_at_ = last_summary_at_ = Clock::now();
   while (!stop_requested_.load()) {
     loops_.fetch_add(1, std::memory_order_relaxed);
@@ -428,9 +427,23 @@ void Capture::run() {
         std::max<std::int64_t>(0, std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count());
     const int r = io_.poll(fds, watch_device ? 2 : 1, static_cast<int>(wait_ms));
     if (r < 0) {
-      if (errno == EINTR) continue;
-      lose_session(std::string("poll failed: ") + std::strerror(errno));
-      continue;
+      const int e = errno;
+      if (e == EINTR) continue;
+      // Not a signal: the kernel refuses (ENOMEM, ...). Wait, longer each time, before
+      // polling again, so a persistent failure is no spin; the buffers stay queued, and if
+      // it lasts the stall checks below reopen the device.
+      if (poll_backoff.count() == 0) {
+        logf(settings_.log, LogLevel::warning, "capture %s: poll failed: %s; retrying with backoff",
+             settings_.device_path.c_str(), std::strerror(e));
+      }
+      poll_backoff = std::clamp(poll_backoff * 2, std::chrono::milliseconds(kPollBackoffInitial),
+                                std::chrono::milliseconds(kPollBackoffMax));
+      std::this_thread::sleep_for(poll_backoff);
+      fds[0].revents = 0;
+      fds[1].revents = 0;
+    } else if (poll_backoff.count() != 0) {
+      logf(settings_.log, LogLevel::info, "capture %s: poll works again", settings_.device_path.c_str());
+      poll_backoff = std::chrono::milliseconds(0);
     }
     if ((fds[0].revents & POLLIN) != 0) {
       std::uint64_t value = 0;
@@ -449,9 +462,12 @@ void Capture::run() {
       }
     }
     if (now - last_ticket_at_ >= kWakeInterval) {
-      Ticket wake;
-      wake.kind = Ticket::Kind::wake;
-      tickets_.try_push(wake);  // lets a waiting consumer look at the state and the clock
+      // Lets a waiting consumer look at the state and the clock; one waiting is enough.
+      if (!wake_queued_.exchange(true)) {
+        Ticket wake;
+        wake.kind = Ticket::Kind::wake;
+        if (!tickets_.try_push(wake)) wake_queued_.store(false);
+      }
       last_ticket_at_ = now;
     }
     log_summary(false);
@@ -486,6 +502,7 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       continue;
     }
     if (ticket.kind == Ticket::Kind::wake) {
+      wake_queued_.store(false);
       if (Clock::now() >= deadline) return PopResult::timeout;
       continue;
     }

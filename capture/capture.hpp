@@ -105,6 +105,8 @@ class Capture {
   [[nodiscard]] CaptureState state() const { return state_.load(); }
   [[nodiscard]] CaptureCounters counters() const;
   [[nodiscard]] CaptureInfo info() const;
+  /// Tickets waiting for pop(): frames, at most one wake-up, the end (approximate).
+  [[nodiscard]] std::size_t queued() const { return tickets_.size_approx(); }
   /// Iterations of the capture thread's loop so far. It goes round at least once a
   /// second (a frame, a poll timeout, a reopen attempt), so a count that stops moving
   /// means a wedged thread: the daemon's watchdog reads it.
@@ -143,6 +145,9 @@ class Capture {
   DeviceIo& io_;
   CaptureSettings settings_;
   FrameQueue<Ticket> tickets_;
+  // At most one wake ticket waits in the queue, so it always has room for every buffer
+  // plus the wake and the end: set by the capture thread on push, cleared by pop().
+  std::atomic<bool> wake_queued_{false};
   std::atomic<bool> stop_requested_{false};
   std::atomic<CaptureState> state_{CaptureState::opening};
   std::atomic<std::uint64_t> loops_{0};

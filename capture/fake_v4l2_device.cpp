@@ -208,6 +208,14 @@ int FakeV4l2Device::poll(pollfd* fds, nfds_t count, int timeout_ms) {
     errno = EINVAL;
     return -1;
   }
+  {
+    const std::lock_guard lock(mutex_);
+    if (poll_failures_until_ && Clock::now() < *poll_failures_until_) {
+      ++stats_.polls_failed;
+      errno = poll_failure_errno_;
+      return -1;
+    }
+  }
   std::array<pollfd, kMax> real{};
   std::array<bool, kMax> fake{};
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
@@ -366,7 +374,7 @@ int FakeV4l2Device::g_fmt(v4l2_format& fmt) const {
   pix.width = format_.width_px;
   pix.height = format_.height_px;
   pix.pixelformat = format_.fourcc;
-  pix.field = V4L2_FIELD_NONE;
+  pix.field = config_.field;
   pix.bytesperline = format_.bytes_per_line;
   pix.sizeimage = format_.size_image;
   pix.colorspace = format_.pixel_format == PixelFormat::mjpeg ? V4L2_COLORSPACE_JPEG : V4L2_COLORSPACE_SRGB;
@@ -390,7 +398,7 @@ int FakeV4l2Device::try_fmt(v4l2_format& fmt) const {
   pix.width = out.width_px;
   pix.height = out.height_px;
   pix.pixelformat = out.fourcc;
-  pix.field = V4L2_FIELD_NONE;
+  pix.field = config_.field;
   pix.bytesperline = out.bytes_per_line;
   pix.sizeimage = out.size_image;
   pix.colorspace = f == PixelFormat::mjpeg ? V4L2_COLORSPACE_JPEG : V4L2_COLORSPACE_SRGB;
@@ -475,7 +483,9 @@ int FakeV4l2Device::reqbufs(int fd, v4l2_requestbuffers& req) {
     owner_ = -1;
     return 0;
   }
-  const std::uint32_t count = std::clamp<std::uint32_t>(req.count, 2, config_.max_buffers);
+  // Like vb2: raised to what the driver needs (a driver may grant more than asked), capped at its maximum.
+  const std::uint32_t count =
+      std::clamp<std::uint32_t>(req.count, std::max(2U, config_.min_buffers), config_.max_buffers);
   const std::uint32_t length = (format_.size_image + kPageBytes - 1) / kPageBytes * kPageBytes;
   buffers_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -499,7 +509,7 @@ void FakeV4l2Device::fill_info(std::uint32_t index, v4l2_buffer& buf) const {
   buf.memory = V4L2_MEMORY_MMAP;
   buf.length = static_cast<std::uint32_t>(b.memory->size());
   buf.m.offset = b.offset;
-  buf.field = V4L2_FIELD_NONE;
+  buf.field = config_.field;
   buf.flags &= ~(V4L2_BUF_FLAG_QUEUED | V4L2_BUF_FLAG_DONE | V4L2_BUF_FLAG_MAPPED);
   if (b.state == Buffer::State::queued) buf.flags |= V4L2_BUF_FLAG_QUEUED;
   if (b.state == Buffer::State::done) buf.flags |= V4L2_BUF_FLAG_DONE;
@@ -620,6 +630,13 @@ void FakeV4l2Device::replug() {
 FakeDeviceStats FakeV4l2Device::stats() const {
   const std::lock_guard lock(mutex_);
   return stats_;
+}
+
+void FakeV4l2Device::fail_polls(double seconds, int error) {
+  const std::lock_guard lock(mutex_);
+  poll_failures_until_ =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  poll_failure_errno_ = error;
 }
 
 std::vector<PacedDelivery> FakeV4l2Device::pacing_log() const {

@@ -59,7 +59,9 @@ struct FakeDeviceConfig {
   bool mjpeg_huffman_tables = false;  ///< UVC cameras send MJPEG without DHT segments
   FaultPlan faults;
   std::vector<FakeControl> controls = uvc_webcam_controls();
-  std::uint32_t max_buffers = 32;
+  std::uint32_t min_buffers = 2;   ///< REQBUFS raises a smaller count to this (a driver may grant more than asked)
+  std::uint32_t max_buffers = 32;  ///< ... and caps a larger one (VIDEO_MAX_FRAME is 64)
+  std::uint32_t field = V4L2_FIELD_NONE;  ///< the field order G/S/TRY_FMT and buffers report (interlaced cameras)
 };
 
 /// One frame delivered under timestamps pacing: when the schedule said, and how late the
@@ -76,6 +78,7 @@ struct FakeDeviceStats {
   std::int64_t frames_delivered = 0;  ///< put into buffers (error-flagged ones included)
   std::int64_t frames_dropped = 0;    ///< due with no buffer queued, or dropped by a gap fault
   std::int64_t faults_applied = 0;
+  std::int64_t polls_failed = 0;  ///< by fail_polls()
   int opens = 0;
   int stream_ons = 0;
   bool connected = true;
@@ -98,6 +101,8 @@ class FakeV4l2Device final : public DeviceIo {
   // Test control; thread-safe.
   void unplug();  ///< pull the cable: ENODEV, POLLERR|POLLHUP, the node disappears
   void replug();  ///< the node comes back with default format and controls
+  /// poll() fails with `error` (not EINTR: EINVAL, ENOMEM) for the next `seconds`.
+  void fail_polls(double seconds, int error);
   [[nodiscard]] FakeDeviceStats stats() const;
   [[nodiscard]] std::optional<std::int32_t> control_value(std::uint32_t id) const;
   [[nodiscard]] const FakeDeviceConfig& config() const { return config_; }
@@ -195,6 +200,8 @@ class FakeV4l2Device final : public DeviceIo {
   std::int64_t first_timestamp_us_ = 0;
   Clock::duration pause_{};  // stalls push the schedule back
   std::optional<Clock::time_point> stall_until_;
+  std::optional<Clock::time_point> poll_failures_until_;
+  int poll_failure_errno_ = 0;
   FakeDeviceStats stats_;
   std::vector<PacedDelivery> pacing_log_;  // reserved once: no allocation while streaming
   bool stopping_ = false;

@@ -1,5 +1,6 @@
 #include "capture/v4l2_camera.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -15,6 +16,29 @@ namespace gyrod::capture {
 namespace {
 
 constexpr std::uint32_t kCaptureType = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+
+const char* field_name(std::uint32_t field) {
+  switch (field) {
+    case V4L2_FIELD_TOP:
+      return "TOP (top field only)";
+    case V4L2_FIELD_BOTTOM:
+      return "BOTTOM (bottom field only)";
+    case V4L2_FIELD_INTERLACED:
+      return "INTERLACED";
+    case V4L2_FIELD_SEQ_TB:
+      return "SEQ_TB";
+    case V4L2_FIELD_SEQ_BT:
+      return "SEQ_BT";
+    case V4L2_FIELD_ALTERNATE:
+      return "ALTERNATE";
+    case V4L2_FIELD_INTERLACED_TB:
+      return "INTERLACED_TB";
+    case V4L2_FIELD_INTERLACED_BT:
+      return "INTERLACED_BT";
+    default:
+      return "unknown";
+  }
+}
 
 [[noreturn]] void fail(const std::string& path, const char* what, int error) {
   throw SystemError(path + ": " + what + " failed: " + std::strerror(error), error);
@@ -118,6 +142,14 @@ GrantedFormat V4l2Camera::negotiate(const CameraConfig& config) {
     fail(path, "VIDIOC_S_FMT", e);
   }
   const auto& pix = fmt.fmt.pix;
+  if (pix.field != V4L2_FIELD_NONE && pix.field != V4L2_FIELD_ANY) {
+    // Two fields are two instants: the pointer would be combed and its time ambiguous.
+    throw InputError(path + ": the driver delivers interlaced frames (field order " + std::to_string(pix.field) + ", " +
+                     field_name(pix.field) +
+                     "); gyrod needs progressive frames: choose a progressive format, size or frame rate in "
+                     "[camera] (list them with v4l2-ctl -d " +
+                     path + " --list-formats-ext) or use a progressive camera");
+  }
   const auto kind = pixel_format_from_fourcc(pix.pixelformat);
   if (!kind || pix.pixelformat != chosen) {
     throw InputError(path + ": asked for " + fourcc_string(chosen) + ", the driver granted " +
@@ -176,7 +208,7 @@ GrantedFormat V4l2Camera::negotiate(const CameraConfig& config) {
   return granted;
 }
 
-void V4l2Camera::start_streaming(std::uint32_t buffer_count, std::uint64_t generation) {
+void V4l2Camera::start_streaming(std::uint32_t buffer_count, std::uint32_t max_buffers, std::uint64_t generation) {
   const std::string& path = identity_.path;
   v4l2_requestbuffers req{};
   req.count = buffer_count;
@@ -188,8 +220,13 @@ void V4l2Camera::start_streaming(std::uint32_t buffer_count, std::uint64_t gener
     logf(log_, LogLevel::notice, "%s: asked for %u buffers, the driver granted %u", path.c_str(), buffer_count,
          req.count);
   }
+  const std::uint32_t used = std::min(req.count, max_buffers);
+  if (used < req.count) {
+    logf(log_, LogLevel::notice, "%s: using %u of the %u buffers granted (gyrod handles at most %u)", path.c_str(),
+         used, req.count, max_buffers);
+  }
   buffers_ = std::make_unique<MappedBuffers>(io_, generation);
-  for (std::uint32_t i = 0; i < req.count; ++i) {
+  for (std::uint32_t i = 0; i < used; ++i) {
     v4l2_buffer buf{};
     buf.index = i;
     buf.type = kCaptureType;
@@ -199,7 +236,7 @@ void V4l2Camera::start_streaming(std::uint32_t buffer_count, std::uint64_t gener
     if (address == MAP_FAILED) fail(path, "mmap", errno);
     buffers_->add(address, buf.length);
   }
-  for (std::uint32_t i = 0; i < req.count; ++i) {
+  for (std::uint32_t i = 0; i < used; ++i) {
     if (const int e = queue(i); e != 0) fail(path, "VIDIOC_QBUF", e);
   }
   std::uint32_t type = kCaptureType;

@@ -57,7 +57,9 @@ class V4l2Camera {
   }
 
   /// REQBUFS (mmap), QUERYBUF + mmap each, QBUF all, STREAMON. Throws SystemError.
-  void start_streaming(std::uint32_t buffer_count, std::uint64_t generation);
+  /// A driver may grant more buffers than asked: only the first `max_buffers` are
+  /// mapped and queued, the others stay with the application, unused (V4L2 allows it).
+  void start_streaming(std::uint32_t buffer_count, std::uint32_t max_buffers, std::uint64_t generation);
 
   [[nodiscard]] MappedBuffers& buffers() { return *buffers_; }
   /// Hands the mappings over (the processing side still holds some of them); the

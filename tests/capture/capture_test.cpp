@@ -67,6 +67,13 @@ std::vector<std::int64_t> collect(Capture& capture, double timeout_s = 20.0, boo
   return sequences;
 }
 
+void wait_for_state(const Capture& capture, CaptureState state) {
+  const auto deadline = Clock::now() + std::chrono::seconds(20);
+  while (capture.state() != state && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 std::vector<std::int64_t> iota(std::int64_t n) {
   std::vector<std::int64_t> v(static_cast<std::size_t>(n));
   for (std::int64_t i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = i;
@@ -155,14 +162,83 @@ TEST(Capture, AFormatTheCameraLacksFailsWithTheConfigKeyNamed) {
   StateLog states;
   LogCollector log;
   auto fc = start(s, &log, &states);
-  const auto deadline = Clock::now() + std::chrono::seconds(5);
-  while (fc.capture->state() != CaptureState::failed && Clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  wait_for_state(*fc.capture, CaptureState::failed);
   EXPECT_EQ(fc.capture->state(), CaptureState::failed);
   EXPECT_TRUE(log.contains("[camera] format")) << log.dump();
   Frame f;
   EXPECT_EQ(fc.capture->pop(f, std::chrono::milliseconds(20)), PopResult::timeout);
+}
+
+TEST(Capture, AnInterlacedCameraIsRefusedNamingTheDeviceAndTheFix) {
+  Rig s;
+  s.device.field = V4L2_FIELD_INTERLACED;
+  LogCollector log;
+  auto fc = start(s, &log);
+  wait_for_state(*fc.capture, CaptureState::failed);
+  EXPECT_EQ(fc.capture->state(), CaptureState::failed);
+  EXPECT_TRUE(log.contains("/dev/video0: the driver delivers interlaced frames")) << log.dump();
+  EXPECT_TRUE(log.contains("--list-formats-ext")) << log.dump();
+  EXPECT_EQ(fc.device->stats().stream_ons, 0);
+}
+
+TEST(Capture, AnyFieldIsTakenAsProgressive) {
+  Rig s;
+  s.frames = 5;
+  s.device.field = V4L2_FIELD_ANY;
+  auto fc = start(s);
+  EXPECT_EQ(collect(*fc.capture), iota(5));
+}
+
+TEST(Capture, ADriverGrantingMoreBuffersThanTheCaptureHandlesIsClamped) {
+  Rig s;
+  s.frames = 80;
+  s.device.min_buffers = 40;  // the driver raises the 6 asked for to 40
+  s.device.max_buffers = 64;
+  LogCollector log;
+  auto fc = start(s, &log);
+  EXPECT_EQ(collect(*fc.capture), iota(80));
+  EXPECT_EQ(fc.capture->info().buffers, 32U);
+  EXPECT_TRUE(log.contains("using 32 of the 40 buffers granted")) << log.dump();
+  EXPECT_EQ(fc.capture->counters().stray_buffers, 0);
+}
+
+TEST(Capture, PollFailuresBackOffInsteadOfSpinning) {
+  auto device = std::make_unique<FakeV4l2Device>(std::make_unique<PatternSource>(20), [] {
+    FakeDeviceConfig c;
+    c.pacing = Pacing::as_fast_as_possible();
+    return c;
+  }());
+  FakeV4l2Device* fake = device.get();
+  fake->fail_polls(0.3, ENOMEM);
+  LogCollector log;
+  CaptureSettings settings;
+  settings.device_path = "/dev/video0";
+  settings.tuning = fast_tuning();
+  settings.overflow = OverflowPolicy::block;
+  settings.log = log.sink();
+  Capture capture(std::move(device), std::move(settings));
+  EXPECT_EQ(collect(capture), iota(20)) << log.dump();
+  // 0.3 s of failures with backoff from 10 ms doubling: a handful of polls (a slow
+  // machine makes even fewer); a spin would be thousands.
+  const auto failed = fake->stats().polls_failed;
+  EXPECT_GE(failed, 1);
+  EXPECT_LE(failed, 10);
+  EXPECT_TRUE(log.contains("poll failed: Cannot allocate memory")) << log.dump();
+}
+
+TEST(Capture, WakeTicketsNeverTakeTheRoomOfFrames) {
+  // While no frame comes (a stall) and the consumer does not look, a wake-up is due
+  // every 0.5 s: only one may wait in the queue. Then all 32 buffers fill at once.
+  Rig s;
+  s.frames = 40;
+  s.device.faults = parse_fault_plan("stall@0:1.8");
+  s.settings.camera.buffer_count = 32;
+  s.settings.tuning.stall_reopen_s = 30.0;
+  auto fc = start(s);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  EXPECT_LE(fc.capture->queued(), 1U);
+  EXPECT_EQ(collect(*fc.capture), iota(40));
+  EXPECT_EQ(fc.capture->counters().queue_drops, 0);
 }
 
 TEST(Capture, PerFrameFaultsAreRejectedCountedAndShowAsLostFrames) {
