@@ -91,7 +91,8 @@ Capture::Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings)
       io_(lease_->io()),
       settings_(std::move(settings)),
       // Every buffer of the session and of the retired ones still unread, one wake, the end.
-      tickets_((kMaxRetiredSets + 1) * kMaxBuffers + 2) {
+      tickets_((kMaxRetiredSets + 1) * kMaxBuffers + 2),
+      tracker_(settings_.keep_sequence_numbers) {
   validate(settings_.camera);
   info_.source = settings_.source;
   info_.backend = io_.describe();
@@ -301,6 +302,7 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
   Ticket ticket;
   ticket.generation = generation_;
   ticket.index = index;
+  ticket.first_sequence = tracker_.first_sequence();
   ticket.raw.format = format_;
   ticket.raw.bytes = bytes;
   ticket.raw.flags = buffer.flags;
@@ -534,7 +536,7 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       continue;
     }
     const std::int64_t delivered = ++delivered_;
-    frame.lost_ = ticket.raw.sequence + 1 - delivered;
+    frame.lost_ = ticket.raw.sequence - ticket.first_sequence + 1 - delivered;
     return PopResult::frame;
   }
 }

@@ -62,6 +62,9 @@ struct CaptureSettings {
   CameraConfig camera;
   CaptureTuning tuning;
   OverflowPolicy overflow = OverflowPolicy::drop_newest;
+  /// Replays: the first frame keeps the device's (the recording's) sequence number
+  /// instead of 0; frames_lost() still counts from the first frame.
+  bool keep_sequence_numbers = false;
   LogSink log;
   StateCallback on_state;
 };
@@ -124,6 +127,7 @@ class Capture {
     Kind kind = Kind::frame;
     std::uint64_t generation = 0;
     std::uint32_t index = 0;
+    std::int64_t first_sequence = 0;  // the capture's first frame number: frames_lost() counts from it
     RawBuffer raw;
   };
 

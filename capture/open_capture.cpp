@@ -100,6 +100,7 @@ std::unique_ptr<Capture> open_capture(std::string_view source, const CaptureOpti
   // The frames are what they are: a replay keeps its own format and size; asking for
   // another one only makes sense together with fake_formats (tests of the decoders).
   if (options.fake_formats.empty()) settings.camera.format.reset();
+  settings.keep_sequence_numbers = spec.kind == SourceSpec::Kind::replay;  // numbers as recorded
   settings.camera.width_px = 0;
   settings.camera.height_px = 0;
   settings.camera.fps = 0.0;

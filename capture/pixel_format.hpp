@@ -26,7 +26,12 @@ struct FrameFormat {
   std::uint32_t bytes_per_line = 0;  ///< 0 for compressed formats
   std::uint32_t size_image = 0;      ///< the driver's maximum payload per buffer
 
-  friend bool operator==(const FrameFormat&, const FrameFormat&) = default;
+  /// The same frames: everything but size_image, a buffer size that drivers (and one
+  /// driver across a reopen, for MJPEG) choose freely and that says nothing of the pixels.
+  friend bool operator==(const FrameFormat& a, const FrameFormat& b) {
+    return a.pixel_format == b.pixel_format && a.fourcc == b.fourcc && a.width_px == b.width_px &&
+           a.height_px == b.height_px && a.bytes_per_line == b.bytes_per_line;
+  }
 };
 
 /// "GREY", "YUYV", "MJPG", or the four printable characters of any other fourcc.

@@ -25,6 +25,18 @@ std::string utc_now() {
   return text;
 }
 
+// A new file's directory entry is durable only once its directory is synced: without
+// this, a power loss can take the whole recording, not only its last frames.
+void sync_parent_directory(const std::filesystem::path& file) {
+  const std::filesystem::path parent = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  const UniqueFd dir(::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (!dir.valid() || (::fsync(dir.get()) != 0 && errno != EINVAL)) {  // EINVAL: a filesystem without it
+    const int e = errno;
+    throw SystemError(
+        "cannot sync directory " + parent.string() + " of recording " + file.string() + ": " + std::strerror(e), e);
+  }
+}
+
 }  // namespace
 
 Writer::Writer(const std::filesystem::path& path, nlohmann::json metadata, double sync_interval_s) : path_(path) {
@@ -55,6 +67,7 @@ Writer::Writer(const std::filesystem::path& path, nlohmann::json metadata, doubl
           crc32(std::span<const std::uint8_t>(&header[kFileHeaderFixedBytes], json.size())));
   write_all(header.data(), header.size(), nullptr, 0);
   sync();
+  sync_parent_directory(path);
 }
 
 Writer::~Writer() {

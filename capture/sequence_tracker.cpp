@@ -8,7 +8,8 @@ namespace gyrod::capture {
 SequenceTracker::Step SequenceTracker::next(std::uint32_t device_sequence, double timestamp_s, bool same_clock) {
   Step step;
   if (first_) {
-    step.sequence = 0;
+    step.sequence = keep_numbering_ ? static_cast<std::int64_t>(device_sequence) : 0;
+    first_sequence_ = step.sequence;
   } else if (session_start_) {
     // A new session: how many frame slots fit between the last frame and this one?
     std::int64_t advance = 1;

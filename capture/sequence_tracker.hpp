@@ -11,6 +11,10 @@ namespace gyrod::capture {
 
 class SequenceTracker {
  public:
+  /// `keep_numbering`: the first frame keeps its device number instead of 0 (a replay
+  /// keeps its recording's numbers, so it reproduces the live result).
+  explicit SequenceTracker(bool keep_numbering = false) : keep_numbering_(keep_numbering) {}
+
   struct Step {
     std::int64_t sequence = 0;  ///< rebased
     std::int64_t missing = 0;   ///< frames lost since the previous one
@@ -24,8 +28,12 @@ class SequenceTracker {
   Step next(std::uint32_t device_sequence, double timestamp_s, bool same_clock);
 
   [[nodiscard]] double frame_interval_s() const { return interval_s_; }
+  /// The first frame's number: 0, or its device number with keep_numbering.
+  [[nodiscard]] std::int64_t first_sequence() const { return first_sequence_; }
 
  private:
+  bool keep_numbering_ = false;
+  std::int64_t first_sequence_ = 0;
   bool first_ = true;
   bool session_start_ = true;
   std::uint32_t last_device_ = 0;

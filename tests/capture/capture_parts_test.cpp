@@ -184,6 +184,34 @@ TEST(PixelFormat, NamesAndFourccs) {
   EXPECT_EQ(yuyv.size_image, 1280U * 480U);
 }
 
+TEST(PixelFormat, EqualityIgnoresOnlyTheDriversBufferSize) {
+  const FrameFormat a = packed_format(PixelFormat::mjpeg, 640, 480);
+  FrameFormat b = a;
+  b.size_image = a.size_image * 2;
+  EXPECT_EQ(a, b);
+  b.height_px = 240;
+  EXPECT_NE(a, b);
+  b = a;
+  b.fourcc = V4L2_PIX_FMT_JPEG;
+  EXPECT_NE(a, b);
+  FrameFormat c = packed_format(PixelFormat::grey, 640, 480);
+  FrameFormat d = c;
+  d.bytes_per_line = 704;
+  EXPECT_NE(c, d);
+}
+
+TEST(SequenceTracker, KeepingTheNumberingStartsAtTheFirstDeviceNumber) {
+  SequenceTracker t(true);
+  EXPECT_EQ(t.next(500, 0.0, true).sequence, 500);
+  EXPECT_EQ(t.first_sequence(), 500);
+  const auto s = t.next(503, 0.12, true);
+  EXPECT_EQ(s.sequence, 503);
+  EXPECT_EQ(s.missing, 2);
+  SequenceTracker rebased;
+  EXPECT_EQ(rebased.next(500, 0.0, true).sequence, 0);
+  EXPECT_EQ(rebased.first_sequence(), 0);
+}
+
 TEST(CameraConfig, RejectsNonsenseNamingTheKey) {
   CameraConfig ok;
   EXPECT_NO_THROW(validate(ok));

@@ -86,8 +86,11 @@ TEST(Recording, NeverOverwritesAndRefusesAFormatChange) {
   std::vector<std::uint8_t> storage;
   w.append(frame(0, storage));
   RawBuffer b = frame(1, storage);
+  b.format.size_image += 4096;  // a driver's buffer size, e.g. after a reopen: the same frames
+  EXPECT_NO_THROW(w.append(b));
   b.format.width_px = 32;
   EXPECT_THROW(w.append(b), InputError);
+  EXPECT_EQ(w.frames_written(), 2);
 }
 
 TEST(Recording, AFileCutAnywhereReadsBackToItsLastCompleteFrame) {
@@ -204,6 +207,7 @@ TEST(Recording, ALiveCaptureRecordedReplaysBitForBit) {
     auto fc = make_fake_capture(std::make_unique<PatternSource>(60), device, settings);
     std::unique_ptr<recording::Writer> writer;
     drain(*fc.capture, 20.0, [&](const Frame& f) {
+      if (f.sequence() < 5) return;  // the recording starts mid-run: its numbers are not 0-based
       if (!writer) {
         writer = std::make_unique<recording::Writer>(path, to_json(fc.capture->info()));
       }
@@ -217,7 +221,8 @@ TEST(Recording, ALiveCaptureRecordedReplaysBitForBit) {
       live.push_back(std::move(seen));
     });
   }
-  ASSERT_EQ(live.size(), 56U);
+  ASSERT_EQ(live.size(), 51U);
+  ASSERT_EQ(live.front().sequence, 5);
   CaptureOptions options;
   options.pacing = Pacing::as_fast_as_possible();
   auto replay = open_capture("replay:" + path.string(), options);
@@ -225,10 +230,10 @@ TEST(Recording, ALiveCaptureRecordedReplaysBitForBit) {
   drain(*replay, 20.0, [&](const Frame& f) {
     ASSERT_LT(i, live.size());
     const Seen& s = live[i++];
-    EXPECT_EQ(f.sequence(), s.sequence);
+    EXPECT_EQ(f.sequence(), s.sequence);  // the recorded numbers, gaps and all
     EXPECT_EQ(f.raw().timestamp_us, s.timestamp_us);
     EXPECT_EQ(f.raw().timestamp_source, TimestampSource::start_of_exposure);  // as recorded
-    EXPECT_EQ(f.frames_lost(), s.lost);
+    EXPECT_EQ(f.frames_lost(), s.lost - live.front().lost);                   // counted from the replay's first frame
     ASSERT_EQ(f.raw().bytes.size(), s.raw.size());
     EXPECT_EQ(std::memcmp(f.raw().bytes.data(), s.raw.data(), s.raw.size()), 0);
     EXPECT_EQ(cv::norm(f.grey(), s.grey, cv::NORM_INF), 0.0);
