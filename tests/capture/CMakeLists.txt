@@ -27,7 +27,7 @@ gyrod_add_gtest(capture_stress_test
   LIBS gyrod_capture_test_support
   LABELS threads)
 
-# The real backend on real hardware: opt-in by nature, skipped (77) without /dev/video*.
+# The real backend on real hardware: opt-in, runs only with GYROD_HW_DEVICE set, else skipped (77).
 add_executable(capture_v4l2_hardware_test v4l2_hardware_test.cpp)
 gyrod_target_defaults(capture_v4l2_hardware_test)
 target_link_libraries(capture_v4l2_hardware_test PRIVATE gyrod_capture GTest::gtest)

@@ -1,18 +1,22 @@
-// Opt-in test of the real backend on real hardware: runs where /dev/video* exists and
-// skips (exit 77, ctest's SKIP_RETURN_CODE) elsewhere. It streams from the first
-// video-capture device (or $GYROD_HW_DEVICE) through the kernel syscalls, exactly as
-// the box does; like gyrod it switches the camera's automatic modes off.
+// Opt-in test of the real backend on real hardware: runs only when $GYROD_HW_DEVICE
+// names a camera (e.g. /dev/video0 or /dev/v4l/by-id/...), and skips (exit 77, ctest's
+// SKIP_RETURN_CODE) otherwise: a developer's webcam is never touched unasked. It streams
+// through the kernel syscalls exactly as the box does; like gyrod it switches the
+// camera's automatic modes off, and afterwards puts back every control it changed.
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
+#include <cstring>
+#include <memory>
 #include <string>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 
+#include "capture/camera_controls.hpp"
 #include "capture/kernel_device_io.hpp"
 #include "capture/open_capture.hpp"
-#include "capture/v4l2_camera.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -20,25 +24,27 @@ namespace {
 
 std::string g_device;
 
-std::string find_capture_device() {
-  if (const char* chosen = std::getenv("GYROD_HW_DEVICE"); chosen != nullptr && *chosen != '\0') return chosen;
-  std::vector<std::string> nodes;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/dev", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("video", 0) == 0) nodes.push_back(entry.path().string());
-  }
-  std::sort(nodes.begin(), nodes.end());
+// Puts back the values the capture found, in reverse order of setting (manual values
+// before their auto masters, which uvcvideo requires the other way round when locking).
+void restore_controls(const std::string& device, const ControlReport& report) {
+  const auto changed = [](const ControlOutcome& c) { return c.present && c.before && c.after != c.before; };
+  if (std::none_of(report.controls.begin(), report.controls.end(), changed)) return;
   KernelDeviceIo io;
-  for (const auto& node : nodes) {
-    try {
-      V4l2Camera camera(io, node, {});
-      return node;  // a streaming video-capture node
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "v4l2_hardware_test: %s: %s\n", node.c_str(), e.what());
+  const int fd = io.open(device.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) {
+    ADD_FAILURE() << "cannot reopen " << device << " to restore its controls: " << std::strerror(errno);
+    return;
+  }
+  for (auto it = report.controls.rbegin(); it != report.controls.rend(); ++it) {
+    if (!changed(*it)) continue;
+    v4l2_control control{it->id, *it->before};
+    if (xioctl(io, fd, VIDIOC_S_CTRL, &control) != 0) {
+      ADD_FAILURE() << "cannot restore " << it->name << " to " << *it->before << ": " << std::strerror(errno);
+    } else {
+      std::printf("restored %s to %d\n", it->name.c_str(), *it->before);
     }
   }
-  return {};
+  io.close(fd);
 }
 
 TEST(V4l2Hardware, StreamsThroughTheKernelWithHonestTimestampsAndSequences) {
@@ -48,6 +54,14 @@ TEST(V4l2Hardware, StreamsThroughTheKernelWithHonestTimestampsAndSequences) {
                  message.data());
   };
   auto capture = open_capture("v4l2:" + g_device, options);
+  struct Restore {  // also when an assertion ends the test early
+    std::unique_ptr<Capture>& capture;
+    ~Restore() {
+      const ControlReport report = capture->info().controls;
+      capture->stop();  // closes the device first
+      restore_controls(g_device, report);
+    }
+  } restore{capture};
   Frame frame;
   std::int64_t frames = 0;
   std::int64_t last_sequence = -1;
@@ -81,11 +95,12 @@ TEST(V4l2Hardware, StreamsThroughTheKernelWithHonestTimestampsAndSequences) {
 }  // namespace gyrod::capture
 
 int main(int argc, char** argv) {
-  gyrod::capture::g_device = gyrod::capture::find_capture_device();
-  if (gyrod::capture::g_device.empty()) {
-    std::printf("v4l2_hardware_test: no video-capture device (/dev/video*): skipped\n");
+  const char* chosen = std::getenv("GYROD_HW_DEVICE");
+  if (chosen == nullptr || *chosen == '\0') {
+    std::printf("v4l2_hardware_test: set GYROD_HW_DEVICE=/dev/videoN to run it on a camera: skipped\n");
     return 77;
   }
+  gyrod::capture::g_device = chosen;
   std::printf("v4l2_hardware_test: using %s\n", gyrod::capture::g_device.c_str());
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
