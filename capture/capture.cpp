@@ -4,8 +4,8 @@
 #include <cerrno>
 #include <cstring>
 
-#include <sys/eventfd.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "capture/monotonic_clock.hpp"
 #include "capture/payload_check.hpp"
@@ -20,6 +20,8 @@ constexpr std::size_t kMaxRetiredSets = 2;
 constexpr auto kWakeInterval = std::chrono::milliseconds(500);  // idle consumer wake-ups
 constexpr auto kPopSlice = std::chrono::milliseconds(200);      // see FrameQueue's clock caveat
 constexpr auto kSummaryInterval = std::chrono::seconds(10);
+constexpr auto kPollBackoffInitial = std::chrono::milliseconds(10);  // poll itself fails (not EINTR) ...
+constexpr auto kPollBackoffMax = std::chrono::milliseconds(500);     // ... doubling up to this: never a spin
 
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
@@ -66,7 +68,8 @@ nlohmann::json to_json(const CaptureInfo& info) {
                  {"size_image", f.size_image},
                  {"fps", info.granted.fps},
                  {"buffers", info.buffers},
-                 {"driver_timestamps", info.driver_timestamps}};
+                 {"driver_timestamps", info.driver_timestamps},
+                 {"timestamp_source", to_string(info.timestamp_source)}};
   auto controls = nlohmann::json::array();
   for (const auto& c : info.controls.controls) {
     nlohmann::json x = {{"id", c.id}, {"name", c.name}, {"present", c.present}};
@@ -81,43 +84,18 @@ nlohmann::json to_json(const CaptureInfo& info) {
   return j;
 }
 
-// ---- Frame -------------------------------------------------------------------------------
-
-Frame& Frame::operator=(Frame&& other) noexcept {
-  if (this != &other) {
-    release();
-    owner_ = std::exchange(other.owner_, nullptr);
-    generation_ = other.generation_;
-    index_ = other.index_;
-    slot_ = std::exchange(other.slot_, -1);
-    grey_ = std::move(other.grey_);
-    raw_ = other.raw_;
-    lost_ = other.lost_;
-  }
-  return *this;
-}
-
-void Frame::release() {
-  if (owner_ != nullptr) {
-    owner_->release(*this);
-    owner_ = nullptr;
-  }
-}
-
 // ---- Capture ------------------------------------------------------------------------------
 
 Capture::Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings)
-    : io_(std::move(io)),
+    : lease_(std::make_shared<BufferLease>(std::move(io), 4 * kMaxBuffers, kMaxBuffers + 2)),
+      io_(lease_->io()),
       settings_(std::move(settings)),
-      tickets_(kMaxBuffers + 4),
-      returns_(4 * kMaxBuffers),
-      wake_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-      slots_(kMaxBuffers + 2),
-      slot_busy_(kMaxBuffers + 2, false) {
+      // Every buffer of the session and of the retired ones still unread, one wake, the end.
+      tickets_((kMaxRetiredSets + 1) * kMaxBuffers + 2),
+      tracker_(settings_.keep_sequence_numbers) {
   validate(settings_.camera);
-  if (!wake_.valid()) throw SystemError(std::string("eventfd: ") + std::strerror(errno), errno);
   info_.source = settings_.source;
-  info_.backend = io_->describe();
+  info_.backend = io_.describe();
   thread_ = std::thread([this] { run(); });
 }
 
@@ -128,9 +106,9 @@ Capture::~Capture() {
 void Capture::stop() {
   if (!thread_.joinable()) return;
   stop_requested_.store(true);
-  const std::uint64_t one = 1;
-  [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
+  lease_->wake();
   thread_.join();
+  lease_->close();
 }
 
 CaptureCounters Capture::counters() const {
@@ -175,18 +153,13 @@ void Capture::set_state(CaptureState state, const std::string& reason) {
 }
 
 void Capture::open_session(bool reopen) {
-  auto camera = std::make_unique<V4l2Camera>(*io_, settings_.device_path, settings_.log);
+  auto camera = std::make_unique<V4l2Camera>(io_, settings_.device_path, settings_.log);
   if (reopen) set_state(CaptureState::reopening, "the device is back; configuring it again");
   const GrantedFormat granted = camera->negotiate(settings_.camera);
   const ControlReport controls = camera->lock_controls(settings_.camera.controls);
   for (const auto& p : controls.problems) logf(settings_.log, LogLevel::warning, "camera controls: %s", p.c_str());
-  camera->start_streaming(settings_.camera.buffer_count, ++generation_);
-  const auto count = static_cast<std::uint32_t>(camera->buffers().size());
-  if (count > kMaxBuffers) {
-    throw SystemError(settings_.device_path + ": the driver granted " + std::to_string(count) + " buffers, more than " +
-                          std::to_string(kMaxBuffers),
-                      0);
-  }
+  camera->start_streaming(settings_.camera.buffer_count, kMaxBuffers, ++generation_);
+  const auto count = static_cast<std::uint32_t>(camera->buffers().size());  // <= kMaxBuffers: the queue's size
   in_driver_.assign(count, true);
   in_driver_count_ = static_cast<int>(count);
   format_ = granted.format;
@@ -211,7 +184,7 @@ void Capture::lose_session(const std::string& reason) {
   camera_->stop_streaming();
   auto buffers = camera_->take_buffers();
   camera_.reset();  // closes the fd; frames still held keep their mappings
-  if (buffers && buffers->outstanding() > 0) retired_.push_back(std::move(buffers));
+  if (buffers && buffers->outstanding() > 0) lease_->retired().push_back(std::move(buffers));
   in_driver_.clear();
   in_driver_count_ = 0;
   ++losses_;
@@ -231,17 +204,18 @@ void Capture::requeue(std::uint32_t index) {
 }
 
 void Capture::drain_returns() {
-  Return r;
-  while (returns_.try_pop(r)) {
+  BufferLease::Return r;
+  auto& retired = lease_->retired();
+  while (lease_->take_return(r)) {
     if (camera_ && r.generation == generation_) {
       camera_->buffers().give_back(r.index);
       requeue(r.index);
       continue;
     }
-    for (auto it = retired_.begin(); it != retired_.end(); ++it) {
+    for (auto it = retired.begin(); it != retired.end(); ++it) {
       if ((*it)->generation() == r.generation) {
         (*it)->give_back(r.index);
-        if ((*it)->outstanding() == 0) retired_.erase(it);  // unmaps
+        if ((*it)->outstanding() == 0) retired.erase(it);  // unmaps
         break;
       }
     }
@@ -286,6 +260,14 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
     const std::lock_guard lock(info_mutex_);
     info_.driver_timestamps = false;
   }
+  const TimestampSource source = driver_clock ? timestamp_source(buffer.flags) : TimestampSource::dequeue_time;
+  if (source != last_timestamp_source_) {  // rare: once per session, or a driver that changes its mind
+    logf(settings_.log, LogLevel::info, "capture %s: timestamps mark the %s", settings_.device_path.c_str(),
+         std::string(to_string(source)).c_str());
+    last_timestamp_source_ = source;
+    const std::lock_guard lock(info_mutex_);
+    info_.timestamp_source = source;
+  }
   const auto step =
       tracker_.next(buffer.sequence, static_cast<double>(t_us) * 1e-6, driver_clock == last_clock_driver_);
   last_clock_driver_ = driver_clock;
@@ -320,6 +302,7 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
   Ticket ticket;
   ticket.generation = generation_;
   ticket.index = index;
+  ticket.first_sequence = tracker_.first_sequence();
   ticket.raw.format = format_;
   ticket.raw.bytes = bytes;
   ticket.raw.flags = buffer.flags;
@@ -328,8 +311,9 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
   ticket.raw.driver_timestamp_usec = buffer.timestamp.tv_usec;
   ticket.raw.sequence = step.sequence;
   ticket.raw.timestamp_us = t_us;
+  ticket.raw.timestamp_source = source;
   buffers.lend(index);
-  if (!tickets_.try_push(ticket)) {  // cannot happen: the queue holds more than all buffers
+  if (!tickets_.try_push(ticket)) {  // cannot happen: room for all buffers of all sets, one wake and the end
     buffers.give_back(index);
     ++queue_drops_;
     requeue(index);
@@ -397,6 +381,7 @@ void Capture::run() {
   bool ever_opened = false;
   bool failed = false;
   std::string last_error;
+  auto poll_backoff = std::chrono::milliseconds(0);
   last_ticket_at_ = last_summary_at_ = Clock::now();
   while (!stop_requested_.load()) {
     loops_.fetch_add(1, std::memory_order_relaxed);
@@ -404,14 +389,10 @@ void Capture::run() {
     // of buffers; otherwise returns are collected at the next frame. The flag is set
     // before the queue is looked at, and a release pushes before it looks at the flag:
     // both are read-modify-writes of one word, so no return is missed.
-    if (!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers)) {
-      return_signal_.fetch_or(1U, std::memory_order_acq_rel);
-    } else {
-      return_signal_.fetch_and(~1U, std::memory_order_acq_rel);
-    }
+    lease_->want_wake_on_return(!camera_ || in_driver_count_ <= static_cast<int>(settings_.tuning.reserve_buffers));
     drain_returns();
     auto now = Clock::now();
-    if (!camera_ && !ended_ && !failed && now >= next_attempt && retired_.size() < kMaxRetiredSets) {
+    if (!camera_ && !ended_ && !failed && now >= next_attempt && lease_->retired().size() < kMaxRetiredSets) {
       try {
         open_session(ever_opened);
         ever_opened = true;
@@ -434,7 +415,7 @@ void Capture::run() {
       now = Clock::now();
     }
 
-    pollfd fds[2] = {{wake_.get(), POLLIN, 0}, {-1, POLLIN, 0}};
+    pollfd fds[2] = {{lease_->wake_fd(), POLLIN, 0}, {-1, POLLIN, 0}};
     const bool watch_device = camera_ && !ended_ && in_driver_count_ > 0;
     if (watch_device) fds[1].fd = camera_->fd();
     auto deadline = now + std::chrono::seconds(1);
@@ -446,15 +427,29 @@ void Capture::run() {
     deadline = std::min(deadline, last_ticket_at_ + kWakeInterval);
     const auto wait_ms =
         std::max<std::int64_t>(0, std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count());
-    const int r = io_->poll(fds, watch_device ? 2 : 1, static_cast<int>(wait_ms));
+    const int r = io_.poll(fds, watch_device ? 2 : 1, static_cast<int>(wait_ms));
     if (r < 0) {
-      if (errno == EINTR) continue;
-      lose_session(std::string("poll failed: ") + std::strerror(errno));
-      continue;
+      const int e = errno;
+      if (e == EINTR) continue;
+      // Not a signal: the kernel refuses (ENOMEM, ...). Wait, longer each time, before
+      // polling again, so a persistent failure is no spin; the buffers stay queued, and if
+      // it lasts the stall checks below reopen the device.
+      if (poll_backoff.count() == 0) {
+        logf(settings_.log, LogLevel::warning, "capture %s: poll failed: %s; retrying with backoff",
+             settings_.device_path.c_str(), std::strerror(e));
+      }
+      poll_backoff = std::clamp(poll_backoff * 2, std::chrono::milliseconds(kPollBackoffInitial),
+                                std::chrono::milliseconds(kPollBackoffMax));
+      std::this_thread::sleep_for(poll_backoff);
+      fds[0].revents = 0;
+      fds[1].revents = 0;
+    } else if (poll_backoff.count() != 0) {
+      logf(settings_.log, LogLevel::info, "capture %s: poll works again", settings_.device_path.c_str());
+      poll_backoff = std::chrono::milliseconds(0);
     }
     if ((fds[0].revents & POLLIN) != 0) {
       std::uint64_t value = 0;
-      [[maybe_unused]] const auto n = ::read(wake_.get(), &value, sizeof value);
+      [[maybe_unused]] const auto n = ::read(lease_->wake_fd(), &value, sizeof value);
     }
     if (watch_device && fds[1].revents != 0) dequeue_all(fds[1].revents);
     now = Clock::now();
@@ -469,9 +464,12 @@ void Capture::run() {
       }
     }
     if (now - last_ticket_at_ >= kWakeInterval) {
-      Ticket wake;
-      wake.kind = Ticket::Kind::wake;
-      tickets_.try_push(wake);  // lets a waiting consumer look at the state and the clock
+      // Lets a waiting consumer look at the state and the clock; one waiting is enough.
+      if (!wake_queued_.exchange(true)) {
+        Ticket wake;
+        wake.kind = Ticket::Kind::wake;
+        if (!tickets_.try_push(wake)) wake_queued_.store(false);
+      }
       last_ticket_at_ = now;
     }
     log_summary(false);
@@ -482,26 +480,16 @@ void Capture::run() {
     auto buffers = camera_->take_buffers();
     camera_.reset();
     if (buffers && buffers->outstanding() > 0) {
-      logf(settings_.log, LogLevel::error, "capture %s: stopped while processing still holds %d frames",
+      logf(settings_.log, LogLevel::info,
+           "capture %s: stopped while processing still holds %d frames; they stay mapped until released",
            settings_.device_path.c_str(), buffers->outstanding());
-      retired_.push_back(std::move(buffers));
+      lease_->retired().push_back(std::move(buffers));  // unmapped when the last frame goes
     }
   }
   if (!failed) set_state(CaptureState::stopped, "stopped");
 }
 
 // ---- processing side ------------------------------------------------------------------------
-
-void Capture::release(Frame& frame) {
-  if (frame.slot_ >= 0) slot_busy_[static_cast<std::size_t>(frame.slot_)] = false;
-  frame.slot_ = -1;
-  frame.grey_.release();
-  returns_.try_push({frame.generation_, frame.index_});  // sized for every buffer that can be out
-  if ((return_signal_.fetch_add(2U, std::memory_order_acq_rel) & 1U) != 0) {
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const auto n = ::write(wake_.get(), &one, sizeof one);
-  }
-}
 
 PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
   frame.release();
@@ -516,6 +504,7 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       continue;
     }
     if (ticket.kind == Ticket::Kind::wake) {
+      wake_queued_.store(false);
       if (Clock::now() >= deadline) return PopResult::timeout;
       continue;
     }
@@ -523,26 +512,23 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       consumer_ended_ = true;
       return PopResult::ended;
     }
-    frame.owner_ = this;
+    frame.lease_ = lease_;  // a reference count, not an allocation
     frame.generation_ = ticket.generation;
     frame.index_ = ticket.index;
     frame.raw_ = ticket.raw;
     int slot = -1;
     if (ticket.raw.format.pixel_format != PixelFormat::grey) {
-      for (std::size_t i = 0; i < slot_busy_.size() && slot < 0; ++i) {
-        if (!slot_busy_[i]) slot = static_cast<int>(i);
-      }
+      slot = lease_->acquire_slot();
       if (slot < 0) {  // more frames held than buffers exist: cannot happen
         ++corrupt_decode_;
         frame.release();
         continue;
       }
-      slot_busy_[static_cast<std::size_t>(slot)] = true;
       frame.slot_ = slot;
     }
     cv::Mat unused;
-    const DecodeStatus status = decoder_.decode(
-        ticket.raw.format, ticket.raw.bytes, slot >= 0 ? slots_[static_cast<std::size_t>(slot)] : unused, frame.grey_);
+    const DecodeStatus status =
+        decoder_.decode(ticket.raw.format, ticket.raw.bytes, slot >= 0 ? lease_->slot(slot) : unused, frame.grey_);
     if (status != DecodeStatus::ok) {
       ++corrupt_decode_;
       frame.release();
@@ -550,7 +536,7 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       continue;
     }
     const std::int64_t delivered = ++delivered_;
-    frame.lost_ = ticket.raw.sequence + 1 - delivered;
+    frame.lost_ = ticket.raw.sequence - ticket.first_sequence + 1 - delivered;
     return PopResult::frame;
   }
 }

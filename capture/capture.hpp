@@ -30,6 +30,7 @@
 #include <opencv2/core/mat.hpp>
 #include <pthread.h>
 
+#include "capture/buffer_lease.hpp"
 #include "capture/camera_config.hpp"
 #include "capture/capture_state.hpp"
 #include "capture/device_io.hpp"
@@ -61,6 +62,9 @@ struct CaptureSettings {
   CameraConfig camera;
   CaptureTuning tuning;
   OverflowPolicy overflow = OverflowPolicy::drop_newest;
+  /// Replays: the first frame keeps the device's (the recording's) sequence number
+  /// instead of 0; frames_lost() still counts from the first frame.
+  bool keep_sequence_numbers = false;
   LogSink log;
   StateCallback on_state;
 };
@@ -74,6 +78,7 @@ struct CaptureInfo {
   ControlReport controls;
   std::uint32_t buffers = 0;
   bool driver_timestamps = true;  ///< false: the driver's timestamps are not MONOTONIC; dequeue time used
+  TimestampSource timestamp_source = TimestampSource::unknown;  ///< what the latest frame's timestamp marks
   bool valid = false;
 };
 
@@ -88,7 +93,8 @@ class Capture {
   Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings);
   Capture(const Capture&) = delete;
   Capture& operator=(const Capture&) = delete;
-  /// stop(). Frames still held then point into unmapped memory: release them first.
+  /// stop(). Frames still held stay readable (they share the buffers' lease); their
+  /// buffers are unmapped when the last of them is released.
   ~Capture();
 
   /// Stops the thread and closes the device; idempotent.
@@ -102,6 +108,8 @@ class Capture {
   [[nodiscard]] CaptureState state() const { return state_.load(); }
   [[nodiscard]] CaptureCounters counters() const;
   [[nodiscard]] CaptureInfo info() const;
+  /// Tickets waiting for pop(): frames, at most one wake-up, the end (approximate).
+  [[nodiscard]] std::size_t queued() const { return tickets_.size_approx(); }
   /// Iterations of the capture thread's loop so far. It goes round at least once a
   /// second (a frame, a poll timeout, a reopen attempt), so a count that stops moving
   /// means a wedged thread: the daemon's watchdog reads it.
@@ -109,10 +117,9 @@ class Capture {
   /// CPU time the capture thread has used (CLOCK_THREAD_CPUTIME_ID of that thread).
   [[nodiscard]] double thread_cpu_s() const;
   /// The backend, e.g. to reach a FakeV4l2Device in tests.
-  [[nodiscard]] DeviceIo& device() { return *io_; }
+  [[nodiscard]] DeviceIo& device() { return lease_->io(); }
 
  private:
-  friend class Frame;
   using Clock = std::chrono::steady_clock;
 
   struct Ticket {
@@ -120,11 +127,8 @@ class Capture {
     Kind kind = Kind::frame;
     std::uint64_t generation = 0;
     std::uint32_t index = 0;
+    std::int64_t first_sequence = 0;  // the capture's first frame number: frames_lost() counts from it
     RawBuffer raw;
-  };
-  struct Return {
-    std::uint64_t generation = 0;
-    std::uint32_t index = 0;
   };
 
   // Capture thread.
@@ -139,18 +143,16 @@ class Capture {
   void set_state(CaptureState state, const std::string& reason);
   void log_summary(bool force);
 
-  // Processing thread.
-  void release(Frame& frame);
-
-  std::unique_ptr<DeviceIo> io_;
+  // The device, the mappings, the return path and the decode slots: shared with every
+  // Frame handed out, so frames may outlive the Capture. First: destroyed last.
+  std::shared_ptr<BufferLease> lease_;
+  DeviceIo& io_;
   CaptureSettings settings_;
   FrameQueue<Ticket> tickets_;
-  FrameQueue<Return> returns_;
-  UniqueFd wake_;  // eventfd: a returned buffer or stop() wakes the capture thread
+  // At most one wake ticket waits in the queue, so it always has room for every buffer
+  // plus the wake and the end: set by the capture thread on push, cleared by pop().
+  std::atomic<bool> wake_queued_{false};
   std::atomic<bool> stop_requested_{false};
-  // Bit 0: the driver is short of buffers, so a release must wake the capture thread.
-  // Releases add 2. One word for both, so the read-modify-writes order them.
-  std::atomic<std::uint32_t> return_signal_{1};
   std::atomic<CaptureState> state_{CaptureState::opening};
   std::atomic<std::uint64_t> loops_{0};
 
@@ -171,13 +173,13 @@ class Capture {
 
   // Capture thread only.
   std::unique_ptr<V4l2Camera> camera_;
-  std::vector<std::unique_ptr<MappedBuffers>> retired_;
   std::vector<bool> in_driver_;
   int in_driver_count_ = 0;
   FrameFormat format_;
   std::uint64_t generation_ = 0;
   SequenceTracker tracker_;
   bool last_clock_driver_ = true;
+  TimestampSource last_timestamp_source_ = TimestampSource::unknown;
   bool timestamp_fallback_logged_ = false;
   bool ended_ = false;
   Clock::time_point last_frame_at_{};
@@ -192,8 +194,6 @@ class Capture {
 
   // Processing thread only.
   GreyDecoder decoder_;
-  std::vector<cv::Mat> slots_;
-  std::vector<bool> slot_busy_;
   bool consumer_ended_ = false;
 
   std::thread thread_;  // last: started once everything above exists

@@ -65,6 +65,7 @@ FakeV4l2Device::FakeV4l2Device(std::unique_ptr<FrameSource> source, FakeDeviceCo
   }
   format_ = default_format();
   fault_done_.assign(config_.faults.size(), false);
+  if (config_.pacing.mode == Pacing::Mode::timestamps) pacing_log_.reserve(kPacingLogSize);
   driver_ = std::thread([this] { driver_loop(); });
 }
 
@@ -206,6 +207,14 @@ int FakeV4l2Device::poll(pollfd* fds, nfds_t count, int timeout_ms) {
   if (count > kMax) {
     errno = EINVAL;
     return -1;
+  }
+  {
+    const std::lock_guard lock(mutex_);
+    if (poll_failures_until_ && Clock::now() < *poll_failures_until_) {
+      ++stats_.polls_failed;
+      errno = poll_failure_errno_;
+      return -1;
+    }
   }
   std::array<pollfd, kMax> real{};
   std::array<bool, kMax> fake{};
@@ -365,7 +374,7 @@ int FakeV4l2Device::g_fmt(v4l2_format& fmt) const {
   pix.width = format_.width_px;
   pix.height = format_.height_px;
   pix.pixelformat = format_.fourcc;
-  pix.field = V4L2_FIELD_NONE;
+  pix.field = config_.field;
   pix.bytesperline = format_.bytes_per_line;
   pix.sizeimage = format_.size_image;
   pix.colorspace = format_.pixel_format == PixelFormat::mjpeg ? V4L2_COLORSPACE_JPEG : V4L2_COLORSPACE_SRGB;
@@ -389,7 +398,7 @@ int FakeV4l2Device::try_fmt(v4l2_format& fmt) const {
   pix.width = out.width_px;
   pix.height = out.height_px;
   pix.pixelformat = out.fourcc;
-  pix.field = V4L2_FIELD_NONE;
+  pix.field = config_.field;
   pix.bytesperline = out.bytes_per_line;
   pix.sizeimage = out.size_image;
   pix.colorspace = f == PixelFormat::mjpeg ? V4L2_COLORSPACE_JPEG : V4L2_COLORSPACE_SRGB;
@@ -474,7 +483,9 @@ int FakeV4l2Device::reqbufs(int fd, v4l2_requestbuffers& req) {
     owner_ = -1;
     return 0;
   }
-  const std::uint32_t count = std::clamp<std::uint32_t>(req.count, 2, config_.max_buffers);
+  // Like vb2: raised to what the driver needs (a driver may grant more than asked), capped at its maximum.
+  const std::uint32_t count =
+      std::clamp<std::uint32_t>(req.count, std::max(2U, config_.min_buffers), config_.max_buffers);
   const std::uint32_t length = (format_.size_image + kPageBytes - 1) / kPageBytes * kPageBytes;
   buffers_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -498,7 +509,7 @@ void FakeV4l2Device::fill_info(std::uint32_t index, v4l2_buffer& buf) const {
   buf.memory = V4L2_MEMORY_MMAP;
   buf.length = static_cast<std::uint32_t>(b.memory->size());
   buf.m.offset = b.offset;
-  buf.field = V4L2_FIELD_NONE;
+  buf.field = config_.field;
   buf.flags &= ~(V4L2_BUF_FLAG_QUEUED | V4L2_BUF_FLAG_DONE | V4L2_BUF_FLAG_MAPPED);
   if (b.state == Buffer::State::queued) buf.flags |= V4L2_BUF_FLAG_QUEUED;
   if (b.state == Buffer::State::done) buf.flags |= V4L2_BUF_FLAG_DONE;
@@ -621,6 +632,18 @@ FakeDeviceStats FakeV4l2Device::stats() const {
   return stats_;
 }
 
+void FakeV4l2Device::fail_polls(double seconds, int error) {
+  const std::lock_guard lock(mutex_);
+  poll_failures_until_ =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  poll_failure_errno_ = error;
+}
+
+std::vector<PacedDelivery> FakeV4l2Device::pacing_log() const {
+  const std::lock_guard lock(mutex_);
+  return pacing_log_;
+}
+
 std::optional<std::int32_t> FakeV4l2Device::control_value(std::uint32_t id) const {
   const std::lock_guard lock(mutex_);
   return controls_.value(id);
@@ -739,7 +762,11 @@ void FakeV4l2Device::fill(const SourceFrame& frame, std::span<const std::uint8_t
   std::memcpy(b.memory->data(), payload.data(), n);
   b.info = {};
   b.info.bytesused = static_cast<std::uint32_t>(n);
-  b.info.flags = config_.monotonic_timestamps ? frame.timestamp_flags : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN;
+  // The flags say what the time is: the source's own, or (clock) when the frame was complete.
+  const std::uint32_t source_flags = config_.timestamps == FakeTimestamps::source
+                                         ? frame.timestamp_flags
+                                         : timestamp_flags(TimestampSource::end_of_frame);
+  b.info.flags = config_.monotonic_timestamps ? source_flags : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN;
   if (error_flag) b.info.flags |= V4L2_BUF_FLAG_ERROR;
   b.info.sequence = static_cast<std::uint32_t>(static_cast<std::uint64_t>(frame.sequence) + config_.sequence_base);
   const std::int64_t t_us = config_.timestamps == FakeTimestamps::source ? frame.timestamp_us : monotonic_now_us();
@@ -757,6 +784,8 @@ void FakeV4l2Device::driver_loop() {
   SourceFrame staged;
   bool have_staged = false;
   std::int64_t staged_index = -1;
+  Clock::time_point staged_due{};  // timestamps pacing
+  bool paced = false;
   while (!stopping_) {
     const auto now = Clock::now();
     if (!connected_ && replug_at_ && now >= *replug_at_) {
@@ -844,6 +873,8 @@ void FakeV4l2Device::driver_loop() {
         ++stats_.frames_dropped;
         continue;
       }
+      staged_due = due;
+      paced = true;
     } else if (!can_deliver || queued_.empty()) {
       wait(std::nullopt);
       continue;
@@ -871,6 +902,12 @@ void FakeV4l2Device::driver_loop() {
       continue;
     }
     fill(staged, payload, error_flag);
+    if (paced && anchor_ && pacing_log_.size() < kPacingLogSize) {
+      using Seconds = std::chrono::duration<double>;
+      pacing_log_.push_back(
+          {staged_index, Seconds(staged_due - *anchor_).count(), Seconds(Clock::now() - staged_due).count()});
+    }
+    paced = false;
     have_staged = false;
   }
 }

@@ -9,6 +9,7 @@
 #include "capture/payload_check.hpp"
 #include "capture/pixel_format.hpp"
 #include "capture/sequence_tracker.hpp"
+#include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -152,6 +153,24 @@ TEST(OpenCapture, ReplayOfSomethingMissingOrUnreadableFailsAtOnce) {
   EXPECT_THROW((void)open_capture("replay:/tmp", options), InputError);           // no frames.csv
 }
 
+TEST(TimestampSource, FlagsSayWhatTheTimeIsAndRoundTrip) {
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE),
+            TimestampSource::start_of_exposure);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_EOF),
+            TimestampSource::end_of_frame);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN | V4L2_BUF_FLAG_TSTAMP_SRC_SOE),
+            TimestampSource::dequeue_time);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_COPY), TimestampSource::dequeue_time);
+  EXPECT_EQ(timestamp_source(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | 0x00040000U), TimestampSource::unknown);
+  for (const auto s : {TimestampSource::start_of_exposure, TimestampSource::end_of_frame, TimestampSource::mid_exposure,
+                       TimestampSource::dequeue_time, TimestampSource::unknown}) {
+    const std::uint32_t flags = timestamp_flags(s) | V4L2_BUF_FLAG_ERROR;
+    EXPECT_EQ(timestamp_source(flags), s) << to_string(s);
+    EXPECT_EQ(flags & V4L2_BUF_FLAG_TIMESTAMP_MASK, static_cast<std::uint32_t>(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC));
+  }
+  EXPECT_EQ(to_string(TimestampSource::mid_exposure), "mid_exposure");
+}
+
 TEST(PixelFormat, NamesAndFourccs) {
   EXPECT_EQ(parse_pixel_format("GREY"), PixelFormat::grey);
   EXPECT_EQ(parse_pixel_format("yuyv"), PixelFormat::yuyv);
@@ -163,6 +182,34 @@ TEST(PixelFormat, NamesAndFourccs) {
   const auto yuyv = packed_format(PixelFormat::yuyv, 640, 480);
   EXPECT_EQ(yuyv.bytes_per_line, 1280U);
   EXPECT_EQ(yuyv.size_image, 1280U * 480U);
+}
+
+TEST(PixelFormat, EqualityIgnoresOnlyTheDriversBufferSize) {
+  const FrameFormat a = packed_format(PixelFormat::mjpeg, 640, 480);
+  FrameFormat b = a;
+  b.size_image = a.size_image * 2;
+  EXPECT_EQ(a, b);
+  b.height_px = 240;
+  EXPECT_NE(a, b);
+  b = a;
+  b.fourcc = V4L2_PIX_FMT_JPEG;
+  EXPECT_NE(a, b);
+  FrameFormat c = packed_format(PixelFormat::grey, 640, 480);
+  FrameFormat d = c;
+  d.bytes_per_line = 704;
+  EXPECT_NE(c, d);
+}
+
+TEST(SequenceTracker, KeepingTheNumberingStartsAtTheFirstDeviceNumber) {
+  SequenceTracker t(true);
+  EXPECT_EQ(t.next(500, 0.0, true).sequence, 500);
+  EXPECT_EQ(t.first_sequence(), 500);
+  const auto s = t.next(503, 0.12, true);
+  EXPECT_EQ(s.sequence, 503);
+  EXPECT_EQ(s.missing, 2);
+  SequenceTracker rebased;
+  EXPECT_EQ(rebased.next(500, 0.0, true).sequence, 0);
+  EXPECT_EQ(rebased.first_sequence(), 0);
 }
 
 TEST(CameraConfig, RejectsNonsenseNamingTheKey) {

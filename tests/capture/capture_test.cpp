@@ -67,6 +67,13 @@ std::vector<std::int64_t> collect(Capture& capture, double timeout_s = 20.0, boo
   return sequences;
 }
 
+void wait_for_state(const Capture& capture, CaptureState state) {
+  const auto deadline = Clock::now() + std::chrono::seconds(20);
+  while (capture.state() != state && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 std::vector<std::int64_t> iota(std::int64_t n) {
   std::vector<std::int64_t> v(static_cast<std::size_t>(n));
   for (std::int64_t i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = i;
@@ -155,14 +162,83 @@ TEST(Capture, AFormatTheCameraLacksFailsWithTheConfigKeyNamed) {
   StateLog states;
   LogCollector log;
   auto fc = start(s, &log, &states);
-  const auto deadline = Clock::now() + std::chrono::seconds(5);
-  while (fc.capture->state() != CaptureState::failed && Clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  wait_for_state(*fc.capture, CaptureState::failed);
   EXPECT_EQ(fc.capture->state(), CaptureState::failed);
   EXPECT_TRUE(log.contains("[camera] format")) << log.dump();
   Frame f;
   EXPECT_EQ(fc.capture->pop(f, std::chrono::milliseconds(20)), PopResult::timeout);
+}
+
+TEST(Capture, AnInterlacedCameraIsRefusedNamingTheDeviceAndTheFix) {
+  Rig s;
+  s.device.field = V4L2_FIELD_INTERLACED;
+  LogCollector log;
+  auto fc = start(s, &log);
+  wait_for_state(*fc.capture, CaptureState::failed);
+  EXPECT_EQ(fc.capture->state(), CaptureState::failed);
+  EXPECT_TRUE(log.contains("/dev/video0: the driver delivers interlaced frames")) << log.dump();
+  EXPECT_TRUE(log.contains("--list-formats-ext")) << log.dump();
+  EXPECT_EQ(fc.device->stats().stream_ons, 0);
+}
+
+TEST(Capture, AnyFieldIsTakenAsProgressive) {
+  Rig s;
+  s.frames = 5;
+  s.device.field = V4L2_FIELD_ANY;
+  auto fc = start(s);
+  EXPECT_EQ(collect(*fc.capture), iota(5));
+}
+
+TEST(Capture, ADriverGrantingMoreBuffersThanTheCaptureHandlesIsClamped) {
+  Rig s;
+  s.frames = 80;
+  s.device.min_buffers = 40;  // the driver raises the 6 asked for to 40
+  s.device.max_buffers = 64;
+  LogCollector log;
+  auto fc = start(s, &log);
+  EXPECT_EQ(collect(*fc.capture), iota(80));
+  EXPECT_EQ(fc.capture->info().buffers, 32U);
+  EXPECT_TRUE(log.contains("using 32 of the 40 buffers granted")) << log.dump();
+  EXPECT_EQ(fc.capture->counters().stray_buffers, 0);
+}
+
+TEST(Capture, PollFailuresBackOffInsteadOfSpinning) {
+  auto device = std::make_unique<FakeV4l2Device>(std::make_unique<PatternSource>(20), [] {
+    FakeDeviceConfig c;
+    c.pacing = Pacing::as_fast_as_possible();
+    return c;
+  }());
+  FakeV4l2Device* fake = device.get();
+  fake->fail_polls(0.3, ENOMEM);
+  LogCollector log;
+  CaptureSettings settings;
+  settings.device_path = "/dev/video0";
+  settings.tuning = fast_tuning();
+  settings.overflow = OverflowPolicy::block;
+  settings.log = log.sink();
+  Capture capture(std::move(device), std::move(settings));
+  EXPECT_EQ(collect(capture), iota(20)) << log.dump();
+  // 0.3 s of failures with backoff from 10 ms doubling: a handful of polls (a slow
+  // machine makes even fewer); a spin would be thousands.
+  const auto failed = fake->stats().polls_failed;
+  EXPECT_GE(failed, 1);
+  EXPECT_LE(failed, 10);
+  EXPECT_TRUE(log.contains("poll failed: Cannot allocate memory")) << log.dump();
+}
+
+TEST(Capture, WakeTicketsNeverTakeTheRoomOfFrames) {
+  // While no frame comes (a stall) and the consumer does not look, a wake-up is due
+  // every 0.5 s: only one may wait in the queue. Then all 32 buffers fill at once.
+  Rig s;
+  s.frames = 40;
+  s.device.faults = parse_fault_plan("stall@0:1.8");
+  s.settings.camera.buffer_count = 32;
+  s.settings.tuning.stall_reopen_s = 30.0;
+  auto fc = start(s);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  EXPECT_LE(fc.capture->queued(), 1U);
+  EXPECT_EQ(collect(*fc.capture), iota(40));
+  EXPECT_EQ(fc.capture->counters().queue_drops, 0);
 }
 
 TEST(Capture, PerFrameFaultsAreRejectedCountedAndShowAsLostFrames) {
@@ -219,34 +295,69 @@ TEST(Capture, WithoutMonotonicTimestampsTheDequeueTimeIsUsedAndSaidSo) {
   s.frames = 10;
   s.device.monotonic_timestamps = false;
   LogCollector log;
-  auto fc = start(s, &log);
   timespec before{};
-  clock_gettime(CLOCK_MONOTONIC, &before);
+  clock_gettime(CLOCK_MONOTONIC, &before);  // before the capture starts: no frame can be older
   const double t0 = static_cast<double>(before.tv_sec) + static_cast<double>(before.tv_nsec) * 1e-9;
+  auto fc = start(s, &log);
   double previous = 0.0;
   drain(*fc.capture, 10.0, [&](const Frame& f) {
-    EXPECT_GE(f.timestamp_s(), t0 - 0.01);
+    EXPECT_GE(f.timestamp_s(), t0 - 1e-6);
     EXPECT_GE(f.timestamp_s(), previous);
+    EXPECT_EQ(f.raw().timestamp_source, TimestampSource::dequeue_time);
     previous = f.timestamp_s();
   });
   EXPECT_TRUE(log.contains("not MONOTONIC")) << log.dump();
   EXPECT_FALSE(fc.capture->info().driver_timestamps);
+  EXPECT_EQ(fc.capture->info().timestamp_source, TimestampSource::dequeue_time);
+  EXPECT_EQ(to_json(fc.capture->info())["format"]["timestamp_source"], "dequeue_time");
+}
+
+TEST(Capture, TheTimestampSourceIsWhatTheBufferFlagsSay) {
+  struct Case {
+    FakeTimestamps timestamps;
+    TimestampSource expected;
+  };
+  for (const Case c : {Case{FakeTimestamps::source, TimestampSource::start_of_exposure},  // PatternSource: SOE
+                       Case{FakeTimestamps::clock, TimestampSource::end_of_frame}}) {
+    Rig s;
+    s.frames = 5;
+    s.device.timestamps = c.timestamps;
+    LogCollector log;
+    auto fc = start(s, &log);
+    std::int64_t n = 0;
+    drain(*fc.capture, 10.0, [&](const Frame& f) {
+      ++n;
+      EXPECT_EQ(f.raw().timestamp_source, c.expected);
+    });
+    EXPECT_EQ(n, 5);
+    EXPECT_EQ(fc.capture->info().timestamp_source, c.expected);
+    EXPECT_TRUE(log.contains(std::string(to_string(c.expected)))) << log.dump();
+  }
 }
 
 TEST(Capture, RealtimePacingFollowsTheTimestampsAndTheSpeedFactor) {
-  for (const double speed : {1.0, 2.0}) {
+  // The schedule is checked exactly from the device's own record; the wall clock only
+  // from below (a loaded machine delivers late, never early), so slowness cannot fail it.
+  for (const double speed : {0.5, 4.0}) {
     Rig s;
     s.frames = 21;
     s.fps = 100.0;  // 0.2 s of recording
     s.device.pacing = {Pacing::Mode::timestamps, speed};
-    s.settings.overflow = OverflowPolicy::drop_newest;
-    auto fc = start(s);
+    s.settings.overflow = OverflowPolicy::block;
+    s.settings.camera.buffer_count = 24;  // more than frames: the device never finds its queue empty
     const auto t0 = Clock::now();
+    auto fc = start(s);
     const auto sequences = collect(*fc.capture);
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     EXPECT_EQ(sequences, iota(21));
-    EXPECT_GE(elapsed, 0.2 / speed * 0.9) << speed;
-    EXPECT_LT(elapsed, 0.2 / speed * 3.0 + 0.1) << speed;
+    const auto log = fc.device->pacing_log();
+    ASSERT_EQ(log.size(), 21U) << speed;
+    for (std::size_t n = 0; n < log.size(); ++n) {
+      EXPECT_EQ(log[n].source_index, static_cast<std::int64_t>(n));
+      EXPECT_NEAR(log[n].due_s, 0.01 * static_cast<double>(n) / speed, 1e-6) << speed << " frame " << n;
+      EXPECT_GE(log[n].late_s, 0.0);
+    }
+    EXPECT_GE(elapsed, 0.2 / speed) << speed;
   }
 }
 
@@ -432,6 +543,46 @@ TEST(Capture, AFrameHeldAcrossAnUnplugStaysReadable) {
   EXPECT_EQ(held.grey().at<std::uint8_t>(30, 40), PatternSource::pixel(index, 40, 30));
   held.release();
   EXPECT_FALSE(rest.empty());
+}
+
+TEST(Capture, FramesThatOutliveTheirCaptureStayReadableAndReleaseQuietly) {
+  for (const auto format : {PixelFormat::grey, PixelFormat::mjpeg}) {
+    Rig s;
+    s.frames = 50;
+    s.settings.camera.buffer_count = 4;
+    if (format == PixelFormat::mjpeg) {
+      s.device.formats = {PixelFormat::mjpeg};
+      s.device.mjpeg_quality = 100;
+    }
+    auto fc = start(s);
+    Frame first;
+    Frame second;
+    ASSERT_EQ(fc.capture->pop(first, std::chrono::seconds(5)), PopResult::frame);
+    Frame scratch;
+    ASSERT_EQ(fc.capture->pop(scratch, std::chrono::seconds(5)), PopResult::frame);
+    second = std::move(scratch);
+    fc.capture.reset();  // stops the thread and closes the device; the frames keep their buffers
+    for (const Frame* f : {&first, &second}) {
+      ASSERT_TRUE(f->valid());
+      const std::int64_t index = f->sequence();  // max pacing, no faults: the source's frame index
+      if (format == PixelFormat::grey) {
+        EXPECT_EQ(PatternSource::index_of(f->grey()), index);
+      }
+      int worst = 0;
+      for (int y = 8; y < 48; y += 7) {
+        for (int x = 0; x < 64; x += 5) {
+          worst = std::max(worst, std::abs(f->grey().at<std::uint8_t>(y, x) - PatternSource::pixel(index, x, y)));
+        }
+      }
+      EXPECT_LE(worst, format == PixelFormat::grey ? 0 : 8) << to_string(format);
+      if (format == PixelFormat::grey) {
+        EXPECT_EQ(f->raw().bytes[8 * 64 + 20], PatternSource::pixel(index, 20, 8));
+      }
+    }
+    first.release();  // a late release: nothing to hand back to, the other frame still reads
+    EXPECT_FALSE(first.valid());
+    EXPECT_EQ(second.grey().at<std::uint8_t>(30, 40), PatternSource::pixel(second.sequence(), 40, 30));
+  }  // the last frame unmaps the buffers
 }
 
 TEST(Capture, AQueueErrorIsTreatedAsALossAndRecovered) {
