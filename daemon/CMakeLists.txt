@@ -2,6 +2,8 @@
 add_library(gyrod_daemon STATIC
   daemon.cpp
   daemon_stats.cpp
+  frame_recorder.cpp
+  frame_ring.cpp
   gpiod_led_backend.cpp
   gyrod_main.cpp
   journal.cpp
@@ -18,11 +20,15 @@ add_library(gyrod_daemon STATIC
   pipeline_factory.cpp
   pipeline_settings.cpp
   processing_loop.cpp
+  processing_loop_recorder.cpp
   publisher.cpp
   record_serializer.cpp
   record_reader.cpp
+  recorder_records.cpp
+  recording_metadata.cpp
   records.cpp
   request.cpp
+  snapshot_writer.cpp
   socket_listener.cpp
   socket_server.cpp
   systemd_notifier.cpp
@@ -33,7 +39,7 @@ gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gyrod_daemon
   PUBLIC gyrod_config gyrod_core gyrod_capture gyrod_sim ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11)
+  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11 ext::opencv_imgcodecs)
 
 # The daemon executable.
 add_executable(gyrod gyrod.cpp)

@@ -14,12 +14,14 @@
 #include <unistd.h>
 
 #include "core/error.hpp"
+#include "daemon/frame_recorder.hpp"
 #include "daemon/journal.hpp"
 #include "daemon/journal_recovery.hpp"
 #include "daemon/led_status.hpp"
 #include "daemon/log.hpp"
 #include "daemon/processing_loop.hpp"
 #include "daemon/publisher.hpp"
+#include "daemon/recording_metadata.hpp"
 #include "daemon/socket_server.hpp"
 
 namespace gyrod::daemon {
@@ -121,11 +123,23 @@ int Daemon::run_threads(int signal_fd) {
     journal = std::make_unique<Journal>(config.journal.directory,
                                         std::chrono::duration<double>(config.journal.fsync_interval_s), stats_);
   }
+  // RECORD and SNAPSHOT write into the state directory, next to the journal.
+  std::unique_ptr<FrameRecorder> recorder;
+  if (server && options_.journal) {
+    RecorderSettings recorder_settings;
+    recorder_settings.state_directory = config.journal.directory;
+    recorder_settings.header_metadata = [this] {
+      return recording_metadata(options_.config, pipeline_->capture_metadata());
+    };
+    recorder = std::make_unique<FrameRecorder>(std::move(recorder_settings));
+    if (!pipeline_->set_frame_tap(recorder.get())) recorder.reset();
+  }
   pipeline_->start(heartbeat_);
   log::info("source: %s", pipeline_->describe_source().c_str());
 
   // 4. The threads.
-  ProcessingLoop loop(config, *pipeline_, *publisher, journal.get(), server ? &commands : nullptr, stats_, heartbeat_);
+  ProcessingLoop loop(config, *pipeline_, *publisher, journal.get(), server ? &commands : nullptr, stats_, heartbeat_,
+                      recorder.get());
   std::exception_ptr failure;
   std::atomic<bool> processing_done{false};
   std::thread socket_thread;
@@ -237,6 +251,10 @@ int Daemon::run_threads(int signal_fd) {
     socket_thread.join();
   }
   journal.reset();  // writes and syncs what is queued
+  if (recorder) {
+    (void)pipeline_->set_frame_tap(nullptr);
+    recorder.reset();  // completes a recording the processing loop could not finish
+  }
   publisher.reset();
   bool clean = !loop.publisher_failed();
   if (failure) {

@@ -48,7 +48,7 @@ using PublishEvent = std::variant<FrameEvent, MeasurementStarted, MeasurementEnd
 struct Command {
   ClientId client = 0;
   std::string tag;
-  std::variant<StartRequest, StopRequest, AnnotateRequest> body;
+  std::variant<StartRequest, StopRequest, AnnotateRequest, RecordRequest, SnapshotRequest> body;
 };
 
 }  // namespace gyrod::daemon

@@ -104,6 +104,17 @@ void MeasurementPipeline::stop() {
   }
 }
 
+bool MeasurementPipeline::set_frame_tap(FrameTap* tap) {
+  tap_ = tap;
+  return true;
+}
+
+nlohmann::json MeasurementPipeline::capture_metadata() const {
+  if (!capture_) return nlohmann::json::object();
+  const capture::CaptureInfo info = capture_->info();
+  return info.valid ? to_json(info) : nlohmann::json::object();
+}
+
 SourceState MeasurementPipeline::source_state() const {
   switch (capture_state_.load(std::memory_order_relaxed)) {
     case capture::CaptureState::opening:
@@ -143,6 +154,7 @@ StepResult MeasurementPipeline::next(std::chrono::milliseconds timeout, Pipeline
   record.seq = frame.sequence();
   out.source_frames_lost = frame.frames_lost();
   fill_reading(frame, record);
+  if (tap_ != nullptr) tap_->on_frame(frame.raw());
   const double timestamp_s = frame.timestamp_s();
   frame.release();  // the buffer goes back to the driver before the fit runs
 

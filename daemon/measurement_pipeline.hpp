@@ -35,6 +35,8 @@ class MeasurementPipeline final : public Pipeline {
   [[nodiscard]] SourceState source_state() const override;
   [[nodiscard]] std::string describe_source() const override;
   void stop() override;
+  bool set_frame_tap(FrameTap* tap) override;
+  [[nodiscard]] nlohmann::json capture_metadata() const override;
 
  private:
   void fill_reading(const capture::Frame& frame, FrameRecord& record);
@@ -47,6 +49,7 @@ class MeasurementPipeline final : public Pipeline {
   core::readout::PointerReading reading_;
   std::unique_ptr<capture::Capture> capture_;
   Heartbeat* heartbeat_ = nullptr;
+  FrameTap* tap_ = nullptr;  ///< the recorder, if any (processing thread, in next())
   std::atomic<capture::CaptureState> capture_state_{capture::CaptureState::opening};
 
   // The running measurement (processing thread only).

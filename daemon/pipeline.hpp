@@ -17,8 +17,11 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "config/config.hpp"
 #include "daemon/daemon_stats.hpp"
+#include "daemon/frame_tap.hpp"
 #include "daemon/records.hpp"
 
 namespace gyrod::daemon {
@@ -77,6 +80,13 @@ class Pipeline {
   [[nodiscard]] virtual std::string describe_source() const = 0;
   /// Stops capturing and joins the pipeline's threads.
   virtual void stop() = 0;
+
+  /// Hands every frame's raw buffer to `tap` in next(), before the buffer goes back
+  /// (recordings, snapshots); nullptr: none. False if this pipeline has no raw frames.
+  /// Called on the main thread while the processing thread is not running.
+  virtual bool set_frame_tap(FrameTap* tap) { return tap == nullptr; }
+  /// The source's camera, format and controls as JSON (a recording's header). Any thread.
+  [[nodiscard]] virtual nlohmann::json capture_metadata() const { return nlohmann::json::object(); }
 };
 
 /// Makes the pipeline for a configuration. Throws PipelineUnavailable if this gyrod

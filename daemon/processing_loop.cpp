@@ -14,14 +14,16 @@ constexpr std::chrono::milliseconds kStepTimeout{100};  // bounds the reaction t
 }
 
 ProcessingLoop::ProcessingLoop(const config::Config& config, Pipeline& pipeline, Publisher& publisher, Journal* journal,
-                               Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat)
+                               Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat,
+                               FrameRecorder* recorder)
     : config_(config),
       pipeline_(pipeline),
       publisher_(publisher),
       journal_(journal),
       commands_(commands),
       stats_(stats),
-      heartbeat_(heartbeat) {}
+      heartbeat_(heartbeat),
+      recorder_(recorder) {}
 
 MeasurementId ProcessingLoop::new_id(MeasurementKind kind) const {
   const std::string base = utc_compact(std::chrono::system_clock::now()) + "-" + config::to_string(kind);
@@ -89,9 +91,14 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   log::info("measurement %.*s ended (%s): %lld frames, %lld lost, state %s", static_cast<int>(r.info.id.view().size()),
             r.info.id.view().data(), to_string(reason), static_cast<long long>(s.frames),
             static_cast<long long>(s.frames_lost), to_string(s.fit.state));
+  const MeasurementId ended_id = s.info.id;
   publisher_.ended(MeasurementEnded{std::move(s), requester, tag});
   stats_.measuring = false;
   stats_.fit_state = FitState::idle;
+  if (tie_ && tie_->id == ended_id) {  // the recording that began it ends with it
+    tie_.reset();
+    if (recorder_ != nullptr) recorder_->stop_recording(recording_end_of(reason), requester, tag);
+  }
 }
 
 void ProcessingLoop::handle_commands() {
@@ -110,10 +117,16 @@ void ProcessingLoop::handle_commands() {
             if (running_ && running_->info.id == id) running_->info.metadata.merge(body.metadata);
             if (journal_ != nullptr) journal_->meta(id, body.metadata);
             publisher_.annotated(MeasurementAnnotated{id, body.metadata, command.client, command.tag});
+          } else if constexpr (std::is_same_v<T, RecordRequest>) {
+            handle_record(body, command.client, command.tag);
+          } else if constexpr (std::is_same_v<T, SnapshotRequest>) {
+            handle_snapshot(body, command.client, command.tag);
           }
         },
         command.body);
   }
+  // A recording stopped by a command stops before the next frame, with its measurement.
+  service_recorder();
 }
 
 void ProcessingLoop::on_frame(PipelineFrame& frame) {
@@ -153,10 +166,12 @@ void ProcessingLoop::run() {
       stats_.source_state.store(pipeline_.source_state(), std::memory_order_relaxed);
       if (step == StepResult::frame) {
         on_frame(frame);
+        service_recorder();  // a recording that reached its limit ends its measurement with this frame
       } else if (step == StepResult::end_of_stream) {
         stream_ended_ = true;
         break;
       } else {
+        service_recorder();
         publisher_.idle();
       }
       if (!publisher_.healthy()) {
@@ -168,10 +183,12 @@ void ProcessingLoop::run() {
   } catch (...) {
     // The pipeline cannot go on: keep what the measurement has.
     if (running_) end(EndReason::source_lost, {}, 0, "");
+    finish_recorder(RecordingEnd::source_lost);
     publisher_.idle();
     throw;
   }
   if (running_) end(stream_ended_ ? EndReason::end_of_stream : EndReason::shutdown, {}, 0, "");
+  finish_recorder(stream_ended_ ? RecordingEnd::end_of_stream : RecordingEnd::shutdown);
   publisher_.idle();
 }
 

@@ -12,6 +12,7 @@
 #include "config/config.hpp"
 #include "daemon/daemon_stats.hpp"
 #include "daemon/events.hpp"
+#include "daemon/frame_recorder.hpp"
 #include "daemon/handoff.hpp"
 #include "daemon/journal.hpp"
 #include "daemon/pipeline.hpp"
@@ -21,9 +22,11 @@ namespace gyrod::daemon {
 
 class ProcessingLoop {
  public:
-  /// `journal` and `commands` may be null (no journal; no clients, as with --stdout).
+  /// `journal`, `commands` and `recorder` may be null (no journal; no clients, as with
+  /// --stdout; no RECORD and SNAPSHOT).
   ProcessingLoop(const config::Config& config, Pipeline& pipeline, Publisher& publisher, Journal* journal,
-                 Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat);
+                 Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat,
+                 FrameRecorder* recorder = nullptr);
 
   /// Until request_stop() or the end of the stream. A running measurement ends with
   /// end "end-of-stream" or "shutdown". Exceptions from the pipeline propagate (after
@@ -42,6 +45,13 @@ class ProcessingLoop {
   void end(EndReason reason, const MeasurementMetadata& extra, ClientId requester, const std::string& tag);
   void reply_error(ClientId client, const std::string& tag, const std::string& message);
   [[nodiscard]] MeasurementId new_id(MeasurementKind kind) const;
+  // RECORD and SNAPSHOT (daemon/frame_recorder.hpp).
+  void handle_record(const RecordRequest& request, ClientId client, const std::string& tag);
+  void handle_snapshot(const SnapshotRequest& request, ClientId client, const std::string& tag);
+  void service_recorder();
+  void on_recorder_event(const RecorderEvent& e);
+  void finish_recorder(RecordingEnd end);
+  [[nodiscard]] static RecordingEnd recording_end_of(EndReason reason);
 
   const config::Config& config_;
   Pipeline& pipeline_;
@@ -64,6 +74,21 @@ class ProcessingLoop {
   std::optional<Running> running_;
   std::int64_t source_frames_lost_ = 0;
   MeasurementId last_id_;
+
+  FrameRecorder* recorder_;
+  /// RECORD with "start": the measurement begins with the recording's first frame.
+  struct RecordStart {
+    std::uint64_t job = 0;
+    MeasurementKind kind = MeasurementKind::gyro;
+    MeasurementMetadata metadata;
+  };
+  std::optional<RecordStart> record_start_;
+  /// A recording and the measurement it began: they end together.
+  struct Tie {
+    std::uint64_t job = 0;
+    MeasurementId id;
+  };
+  std::optional<Tie> tie_;
 };
 
 }  // namespace gyrod::daemon

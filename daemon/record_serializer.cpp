@@ -91,12 +91,13 @@ void write_measurement_event(JsonWriter& w, std::string_view event, const Measur
   w.end_line();
 }
 
-void write_version(JsonWriter& w) {
+void write_version(JsonWriter& w, std::string_view tag) {
   w.begin_object();
   w.field("class", "VERSION");
   w.field("release", kRelease);
   w.field("proto_major", kProtoMajor);
   w.field("proto_minor", kProtoMinor);
+  if (!tag.empty()) w.field("tag", tag);
   w.end_object();
   w.end_line();
 }
@@ -110,7 +111,7 @@ void write_error(JsonWriter& w, std::string_view message, std::string_view tag) 
   w.end_line();
 }
 
-void write_status(JsonWriter& w, const StatusRecord& status) {
+void write_status(JsonWriter& w, const StatusRecord& status, std::string_view tag) {
   w.begin_object();
   w.field("class", "STATUS");
   w.field("release", kRelease);
@@ -124,6 +125,7 @@ void write_status(JsonWriter& w, const StatusRecord& status) {
   w.field("uptime", status.uptime_s);
   w.field("journal", status.journal_ok ? "ok" : "failing");
   w.field("recovered", status.recovered);
+  if (!tag.empty()) w.field("tag", tag);
   if (status.measurement) {
     w.field("measurement", status.measurement->id.view());
     w.field("kind", config::to_string(status.measurement->kind));

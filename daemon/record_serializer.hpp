@@ -16,13 +16,13 @@ void write_summary(JsonWriter& w, const SummaryRecord& summary, std::string_view
 /// MEASUREMENT: event "started" (with the info) or "stopped"/"annotated".
 void write_measurement_event(JsonWriter& w, std::string_view event, const MeasurementInfo& info,
                              std::string_view tag = {});
-void write_version(JsonWriter& w);
+void write_version(JsonWriter& w, std::string_view tag = {});
 /// ERROR: `message` says what was wrong and what to send instead; `tag` echoes the request's.
 void write_error(JsonWriter& w, std::string_view message, std::string_view tag = {});
 /// DROPPED: `records` records were not delivered to this client (its buffer was full).
 void write_dropped(JsonWriter& w, std::int64_t records);
 
-void write_status(JsonWriter& w, const StatusRecord& status);
+void write_status(JsonWriter& w, const StatusRecord& status, std::string_view tag = {});
 /// WATCH: the client's subscription after its request.
 void write_watch(JsonWriter& w, bool enable, std::int64_t decimate, std::string_view tag = {});
 

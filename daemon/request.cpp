@@ -104,6 +104,55 @@ std::optional<std::string> id_field(const json& j, std::string_view cls, const c
   return v.get<std::string>();
 }
 
+std::string file_name(const json& j, std::string_view cls) {
+  if (!j.contains("file")) return {};
+  const json& v = j.at("file");
+  if (!v.is_string() || v.get_ref<const std::string&>().empty() || v.get_ref<const std::string&>().size() > 200) {
+    throw Bad{std::string(cls) + ": \"file\" must be a file name of 1 to 200 bytes, e.g. \"mount-check\", not " +
+              v.dump()};
+  }
+  return v.get<std::string>();
+}
+
+RecordRequest record_request(const json& j) {
+  allow_metadata_and(j, "RECORD", {"enable", "file", "seconds", "frames", "start"});
+  RecordRequest r;
+  if (j.contains("enable")) {
+    if (!j.at("enable").is_boolean()) throw Bad{"RECORD: \"enable\" must be true (start) or false (stop)"};
+    r.enable = j.at("enable").get<bool>();
+  }
+  if (!r.enable) {
+    for (const auto& [key, value] : j.items()) {
+      if (key != "class" && key != "tag" && key != "enable") {
+        throw Bad{"RECORD: {\"enable\": false} stops the recording and takes no other fields, not \"" + key + "\""};
+      }
+    }
+    return r;
+  }
+  r.file = file_name(j, "RECORD");
+  r.seconds = number(j, "RECORD", "seconds", 0.0, 7 * 86400.0, "s");
+  if (r.seconds && *r.seconds <= 0.0) throw Bad{"RECORD: \"seconds\" must be > 0"};
+  if (j.contains("frames")) {
+    const json& n = j.at("frames");
+    if (!n.is_number_integer() || n.get<std::int64_t>() < 1) {
+      throw Bad{"RECORD: \"frames\" must be a positive integer, not " + n.dump()};
+    }
+    r.frames = n.get<std::int64_t>();
+  }
+  if (j.contains("start")) {
+    const json& k = j.at("start");
+    if (!k.is_string() || !config::measurement_kind_from(k.get_ref<const std::string&>())) {
+      throw Bad{"RECORD: \"start\" must be a measurement kind: \"tape-zero\", \"gyro\" or \"tracking\""};
+    }
+    r.start = config::measurement_kind_from(k.get_ref<const std::string&>());
+  }
+  r.metadata = metadata(j, "RECORD");
+  if (!r.start && r.metadata != MeasurementMetadata{}) {
+    throw Bad{"RECORD: metadata (alpha_s, z, w1k, note) belongs to the measurement \"start\" begins; add \"start\""};
+  }
+  return r;
+}
+
 RequestBody body_of(const json& j, const std::string& cls) {
   if (cls == "VERSION") {
     allow_only(j, cls, {});
@@ -170,8 +219,13 @@ RequestBody body_of(const json& j, const std::string& cls) {
     e.selection.azimuth = id_field(j, cls, "azimuth");
     return e;
   }
+  if (cls == "RECORD") return record_request(j);
+  if (cls == "SNAPSHOT") {
+    allow_only(j, cls, {"file"});
+    return SnapshotRequest{file_name(j, cls)};
+  }
   throw Bad{"unknown class \"" + cls +
-            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS and EXPORT"};
+            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS, EXPORT, RECORD and SNAPSHOT"};
 }
 
 }  // namespace

@@ -42,9 +42,23 @@ struct AnnotateRequest {
 struct ExportRequest {
   ExportSelection selection;
 };
+/// Starts (enable, the default) or stops a native recording of the processed frames,
+/// written by gyrod into STATE/recordings (docs/protocol.md, RECORD).
+struct RecordRequest {
+  bool enable = true;
+  std::string file;  ///< a plain file name; empty: one from the UTC time
+  std::optional<double> seconds;
+  std::optional<std::int64_t> frames;
+  std::optional<MeasurementKind> start;  ///< begin a measurement of this kind with the first recorded frame
+  MeasurementMetadata metadata;          ///< for that measurement
+};
+/// Writes the next frame as a PGM into STATE/snapshots (docs/protocol.md, SNAPSHOT).
+struct SnapshotRequest {
+  std::string file;  ///< a plain file name; empty: one from the UTC time
+};
 
 using RequestBody = std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
-                                 AnnotateRequest, ExportRequest>;
+                                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest>;
 
 struct Request {
   std::string tag;  ///< echoed in the direct reply, so a client can match replies to requests

@@ -256,7 +256,7 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
         using T = std::decay_t<decltype(body)>;
         if constexpr (std::is_same_v<T, VersionRequest>) {
           scratch_.clear();
-          write_version(scratch_);
+          write_version(scratch_, tag);
           deliver(c, scratch_.view());
         } else if constexpr (std::is_same_v<T, WatchRequest>) {
           c.watching = body.enable.value_or(true);
@@ -266,7 +266,7 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
           write_watch(scratch_, c.watching, c.decimate, tag);
           deliver(c, scratch_.view());
         } else if constexpr (std::is_same_v<T, StatusRequest>) {
-          reply_status(c);
+          reply_status(c, tag);
         } else if constexpr (std::is_same_v<T, ResultsRequest>) {
           reply_results(c, body, tag);
         } else if constexpr (std::is_same_v<T, ExportRequest>) {
@@ -294,7 +294,7 @@ void SocketServer::forward(Client& c, Command command) {
   }
 }
 
-void SocketServer::reply_status(Client& c) {
+void SocketServer::reply_status(Client& c, const std::string& tag) {
   StatusRecord s;
   s.source = settings_.source;
   s.source_state = to_string(stats_.source_state.load(std::memory_order_relaxed));
@@ -310,7 +310,7 @@ void SocketServer::reply_status(Client& c) {
   s.measurement = running_;
   s.latest = latest_;
   scratch_.clear();
-  write_status(scratch_, s);
+  write_status(scratch_, s, tag);
   deliver(c, scratch_.view());
 }
 

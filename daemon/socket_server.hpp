@@ -71,7 +71,7 @@ class SocketServer {
   void handle(const MeasurementEnded& e);
   void handle(const MeasurementAnnotated& e);
   void handle(const DirectReply& e);
-  void reply_status(Client& c);
+  void reply_status(Client& c, const std::string& tag);
   void reply_results(Client& c, const ResultsRequest& r, const std::string& tag);
   void reply_export(Client& c, const ExportRequest& r, const std::string& tag);
   void forward(Client& c, Command command);
