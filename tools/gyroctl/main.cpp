@@ -7,10 +7,27 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "gyroctl: the client of gyrod, the gyro display reader.\n"
-      "  gyroctl north FILE.json          calibration constants, gyro north and azimuth with sigmas\n"
-      "  gyroctl <subcommand> --help      what a subcommand does and takes"};
+      "  gyroctl watch                    the live view: position, mean ± sigma, period, \"you may stop\"\n"
+      "  gyroctl status                   what gyrod is doing (source, fps, frames lost, journal, fit)\n"
+      "  gyroctl start gyro --alpha-s 307.2   start a measurement (tape-zero, gyro, tracking)\n"
+      "  gyroctl stop                     end it and print its result\n"
+      "  gyroctl results                  the finished measurements\n"
+      "  gyroctl export -o set.json       the measurement set for gyroctl north\n"
+      "  gyroctl north set.json           calibration constants, gyro north and azimuth with sigmas\n"
+      "  gyroctl record check.gyrodrec --seconds 60   record the camera's frames for a replay\n"
+      "  gyroctl calibrate-scale --live   propose the [scale] config from the current frame\n"
+      "  gyroctl <subcommand> --help      what a subcommand does and takes, with examples\n"
+      "gyrod's socket: --socket PATH on each subcommand, or $GYROD_SOCKET (default /run/gyrod/gyrod.sock)."};
   app.require_subcommand(1);
+  gyrod::tools::gyroctl::add_watch_command(app);
+  gyrod::tools::gyroctl::add_status_command(app);
+  gyrod::tools::gyroctl::add_start_command(app);
+  gyrod::tools::gyroctl::add_stop_command(app);
+  gyrod::tools::gyroctl::add_results_command(app);
+  gyrod::tools::gyroctl::add_export_command(app);
   gyrod::tools::gyroctl::add_north_command(app);
+  gyrod::tools::gyroctl::add_record_command(app);
+  gyrod::tools::gyroctl::add_calibrate_scale_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

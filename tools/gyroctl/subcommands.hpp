@@ -10,4 +10,22 @@ namespace gyrod::tools::gyroctl {
 /// `gyroctl north FILE.json [--json]`: calibration constants, gyro north, W (issue 5).
 void add_north_command(CLI::App& app);
 
+// Talking to gyrod over its socket (issue 7; docs/protocol.md).
+/// `gyroctl status [--json]`: what gyrod is doing now.
+void add_status_command(CLI::App& app);
+/// `gyroctl watch [--lines]`: the live view of the measurement.
+void add_watch_command(CLI::App& app);
+/// `gyroctl start KIND [metadata]`: starts a measurement.
+void add_start_command(CLI::App& app);
+/// `gyroctl stop [metadata]`: ends it and prints the result.
+void add_stop_command(CLI::App& app);
+/// `gyroctl results [--json]`: the finished measurements.
+void add_results_command(CLI::App& app);
+/// `gyroctl export [ID...] [-o FILE]`: the measurement set for `gyroctl north`.
+void add_export_command(CLI::App& app);
+/// `gyroctl record FILE [--seconds N]`: a native recording, written by gyrod.
+void add_record_command(CLI::App& app);
+/// `gyroctl calibrate-scale [IMAGE | --live]`: proposes the [scale] config.
+void add_calibrate_scale_command(CLI::App& app);
+
 }  // namespace gyrod::tools::gyroctl

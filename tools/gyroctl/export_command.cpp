@@ -1,0 +1,134 @@
+// gyroctl export [ID...] [-o FILE]: the measurement set `gyroctl north FILE` reads, built
+// by gyrod from its results (docs/protocol.md, EXPORT).
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "core/error.hpp"
+#include "tools/gyroctl/command_support.hpp"
+#include "tools/gyroctl/export_roles.hpp"
+#include "tools/gyroctl/gyrod_client.hpp"
+#include "tools/gyroctl/subcommands.hpp"
+
+namespace gyrod::tools::gyroctl {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExportOptions {
+  std::string socket;
+  std::vector<std::string> ids;
+  ExportRoles roles;
+  std::string output;
+  bool force = false;
+  bool json = false;
+};
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+// Written whole or not at all: a partial file never sits under FILE's name.
+void write_file(const std::string& path, const std::string& text, bool force) {
+  if (!force && fs::exists(path)) {
+    throw InputError("-o " + path + ": the file exists; choose another name or add --force");
+  }
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw SystemError("cannot write " + partial, errno != 0 ? errno : EIO);
+  }
+  std::error_code error;
+  fs::rename(partial, path, error);
+  if (error) {
+    fs::remove(partial, error);
+    throw SystemError("cannot create " + path, EIO);
+  }
+}
+
+int run_export(const ExportOptions& o) {
+  GyrodClient client(resolve_socket_path(o.socket));
+  ExportRoles roles = o.roles;
+  if (!o.ids.empty() || roles.tape_zero || roles.gyro1 || roles.gyro2 || roles.tracking || roles.azimuth) {
+    const nlohmann::json results = client.request({{"class", "RESULTS"}}, "RESULTS");
+    roles = assign_roles(o.ids, o.roles, results.at("results"));
+  }
+  nlohmann::json request = {{"class", "EXPORT"}};
+  add_roles(roles, request);
+  nlohmann::json reply = client.request(request, "EXPORT");
+  reply.erase("tag");
+  if (o.json) {
+    std::cout << reply.dump() << '\n';
+    return 0;
+  }
+  nlohmann::json set = reply.at("set");
+  set["meta"] = {{"exported_utc", utc_now()},
+                 {"exported_by", "gyroctl export"},
+                 {"gyrod", client.version().value("release", "")},
+                 {"sources", reply.at("sources")}};
+  const std::string text = set.dump(2) + "\n";
+  const bool to_stdout = o.output.empty() || o.output == "-";
+  std::ostream& info = to_stdout ? std::cerr : std::cout;
+  if (to_stdout) {
+    std::cout << text;
+  } else {
+    write_file(o.output, text, o.force);
+    info << "wrote the measurement set to " << o.output << '\n';
+  }
+  for (const auto& [role, id] : reply.at("sources").items()) {
+    info << "  " << role << std::string(role.size() < 10 ? 10 - role.size() : 1, ' ') << id.get<std::string>() << '\n';
+  }
+  if (!reply.at("missing").empty()) {
+    std::string missing;
+    for (const auto& m : reply.at("missing")) missing += (missing.empty() ? "" : ", ") + m.get<std::string>();
+    info << "  missing   " << missing << " (no result provides them; gyroctl north computes what the rest allows)\n";
+  }
+  info << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* exp = app.add_subcommand(
+      "export",
+      "Write the measurement set for `gyroctl north` from gyrod's results: t_m from the tape-zero result, u1, u2,\n"
+      "alpha_s1, alpha_s2, w1, w2 from the two gyro results at settings, w1k, w2k from tracking, u, alpha_s, z from\n"
+      "the azimuth result (a gyro result with z), latitude and scale sign from gyrod's config. List the ids to use\n"
+      "(roles follow from their kind; gyro results without z are settings 1 and 2, oldest first) or name roles;\n"
+      "any role left open takes gyrod's latest suitable result.");
+  exp->add_option("ID", o->ids, "Result ids (gyroctl results lists them)");
+  exp->add_option("--tape-zero", o->roles.tape_zero, "The tape-zero result for t_m");
+  exp->add_option("--gyro1", o->roles.gyro1, "The gyro result at the first setting (u1, alpha_s1)");
+  exp->add_option("--gyro2", o->roles.gyro2, "The gyro result at the second setting (u2, alpha_s2)");
+  exp->add_option("--tracking", o->roles.tracking, "The tracking result (w1k, w2k)");
+  exp->add_option("--azimuth", o->roles.azimuth, "The gyro result with z for the azimuth (u, alpha_s, z)");
+  exp->add_option("-o,--output", o->output, "Write the set to FILE (default: stdout); an existing file needs --force");
+  exp->add_flag("--force", o->force, "Replace an existing FILE");
+  add_socket_option(exp, o->socket);
+  exp->add_flag("--json", o->json, "Print gyrod's EXPORT record as it came (set, sources, missing)");
+  exp->footer(
+      "Examples:\n"
+      "  gyroctl export -o site12.json                       # the latest suitable results\n"
+      "  gyroctl export 20250301-091002-tape-zero 20250301-093015-gyro 20250301-101502-gyro -o site12.json\n"
+      "  gyroctl export --azimuth 20250301-111502-gyro -o site12.json\n"
+      "  gyroctl north site12.json\n"
+      "Exit status: 0 written, 1 gyrod refused or cannot be reached, 2 bad id or FILE.");
+  exp->callback([o] { exit_with(guarded("export", [&] { return run_export(*o); })); });
+}
+
+}  // namespace gyrod::tools::gyroctl

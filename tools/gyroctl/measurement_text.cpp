@@ -1,0 +1,72 @@
+#include "tools/gyroctl/measurement_text.hpp"
+
+#include <optional>
+
+#include "tools/gyroctl/text_format.hpp"
+
+namespace gyrod::tools::gyroctl {
+
+namespace {
+
+using nlohmann::json;
+
+std::optional<double> number(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+std::string text(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_string()) return {};
+  return it->get<std::string>();
+}
+
+}  // namespace
+
+std::string metadata_text(const json& r) {
+  std::string out;
+  const auto add = [&out](const std::string& piece) { out += (out.empty() ? "" : ", ") + piece; };
+  const auto reading = [&](const char* name, const char* sigma, const char* unit, int decimals) {
+    if (const auto v = number(r, name)) {
+      add(std::string(name) + " " + value_sigma(*v, number(r, sigma), decimals) + " " + unit);
+    }
+  };
+  reading("alpha_s", "alpha_s_sigma", "gon", 5);
+  reading("z", "z_sigma", "gon", 5);
+  reading("w1k", "w1k_sigma", "rad/s", 9);
+  if (r.contains("note")) add("note \"" + text(r, "note") + "\"");
+  return out;
+}
+
+std::string started_text(const json& m) {
+  std::string out = "started " + text(m, "id") + " (" + text(m, "kind") + ") at " + text(m, "started");
+  const std::string meta = metadata_text(m);
+  if (!meta.empty()) out += "; " + meta;
+  return out + "\n";
+}
+
+std::string summary_text(const json& s) {
+  std::string out = text(s, "id") + " (" + text(s, "kind") + ") ended: " + text(s, "end");
+  if (const auto t = number(s, "t")) out += " after " + duration_text(*t);
+  out += ", " + fixed(number(s, "frames").value_or(0), 0) + " frames, " +
+         fixed(number(s, "frames_lost").value_or(0), 0) + " lost\n";
+  if (const auto mean = number(s, "mean")) {
+    out += "  mean       " + value_sigma(*mean, number(s, "mean_sigma"), 5, true) + " incr\n";
+  } else {
+    out += "  mean       not determined (too short: a mean needs a good part of a swing)\n";
+  }
+  if (const auto omega = number(s, "omega"); omega && *omega > 0) {
+    out += "  frequency  " + value_sigma(*omega, number(s, "omega_sigma"), 7) + " rad/s, period " +
+           fixed(period_s(*omega), 2) + " s\n";
+  }
+  if (const auto omega2 = number(s, "omega2")) {
+    out += "  overtone   " + value_sigma(*omega2, number(s, "omega2_sigma"), 6) + " rad/s\n";
+  }
+  out += "  fit        " + state_words(text(s, "state")) + "\n";
+  const std::string meta = metadata_text(s);
+  if (!meta.empty()) out += "  metadata   " + meta + "\n";
+  return out;
+}
+
+}  // namespace gyrod::tools::gyroctl

@@ -1,0 +1,97 @@
+#include "tools/gyroctl/status_view.hpp"
+
+#include <optional>
+#include <sstream>
+
+#include "tools/gyroctl/text_format.hpp"
+
+namespace gyrod::tools::gyroctl {
+
+namespace {
+
+using nlohmann::json;
+
+std::optional<double> number(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+std::string text(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_string()) return {};
+  return it->get<std::string>();
+}
+
+std::string count(const json& j, const char* key) {
+  return fixed(number(j, key).value_or(0), 0);
+}
+
+std::string source_state_words(const std::string& state) {
+  if (state == "streaming") return "streaming";
+  if (state == "starting") return "starting (opening the camera)";
+  if (state == "waiting") return "WAITING: the camera is gone or stalled; gyrod reopens it (check the cable)";
+  if (state == "ended") return "ended (the replay or simulation is over)";
+  if (state == "failed") return "FAILED (journalctl -u gyrod says why)";
+  return state;
+}
+
+}  // namespace
+
+std::string status_text(const json& s, const std::string& socket) {
+  std::ostringstream o;
+  const auto row = [&o](const std::string& label, const std::string& value) {
+    o << "  " << label << std::string(label.size() < 13 ? 13 - label.size() : 1, ' ') << value << '\n';
+  };
+  o << "gyrod " << text(s, "release") << " on " << socket << ", up " << duration_text(number(s, "uptime").value_or(0))
+    << ", " << count(s, "clients") << " client(s)\n";
+  row("source", short_source(text(s, "source")));
+  row("state", source_state_words(text(s, "source_state")) + ", " + fixed(number(s, "fps").value_or(0), 1) + " fps");
+  std::string frames = count(s, "frames") + " processed, " + count(s, "frames_lost") + " lost by the source";
+  if (number(s, "dropped").value_or(0) > 0) frames += ", " + count(s, "dropped") + " NOT PUBLISHED (gyrod fell behind)";
+  row("frames", frames);
+  const std::string journal = text(s, "journal");
+  row("journal", (journal == "ok" ? std::string("ok")
+                                  : "FAILING: measurements are not crash-safe (disk full? journalctl -u gyrod)") +
+                     (number(s, "recovered").value_or(0) > 0
+                          ? ", " + count(s, "recovered") + " measurement(s) recovered after a crash (gyroctl results)"
+                          : ""));
+  o << '\n';
+  if (s.contains("measurement")) {
+    std::string m = text(s, "measurement") + " (" + text(s, "kind") + "), started " + text(s, "started");
+    if (const auto t = number(s, "t")) m += ", running " + duration_text(*t);
+    row("measurement", m);
+  } else {
+    row("measurement", "none (start one: gyroctl start gyro --alpha-s GON)");
+  }
+  row("fit", state_words(text(s, "state")));
+  if (const auto p = number(s, "position")) {
+    std::string pos = value_sigma(*p, number(s, "position_sigma"), 4, true) + " incr";
+    if (const auto px = number(s, "position_px")) pos += " (" + fixed(*px, 2) + " px)";
+    row("position", pos);
+  } else if (s.contains("seq")) {
+    row("position", "no reading: " + (text(s, "reason").empty() ? std::string("no pointer") : text(s, "reason")));
+  }
+  if (const auto mean = number(s, "mean")) {
+    row("mean", value_sigma(*mean, number(s, "mean_sigma"), 5, true) + " incr");
+  }
+  if (const auto omega = number(s, "omega"); omega && *omega > 0) {
+    std::string f =
+        value_sigma(*omega, number(s, "omega_sigma"), 7) + " rad/s, period " + fixed(period_s(*omega), 2) + " s";
+    row("frequency", f);
+  }
+  if (const auto a = number(s, "amplitude")) {
+    std::string amp = value_sigma(*a, number(s, "amplitude_sigma"), 4) + " incr";
+    if (const auto d = number(s, "damping"))
+      amp += ", damping " + value_sigma(*d, number(s, "damping_sigma"), 7) + " 1/s";
+    row("amplitude", amp);
+  }
+  if (text(s, "state") == "converged") {
+    row("time to σ", "reached");
+  } else if (const auto t = number(s, "time_to_target")) {
+    row("time to σ", "about " + duration_text(*t));
+  }
+  return o.str();
+}
+
+}  // namespace gyrod::tools::gyroctl

@@ -1,0 +1,74 @@
+#include "tools/gyroctl/trace_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace gyrod::tools::gyroctl {
+
+void TracePlot::add(double t_s, double position_incr) {
+  if (!std::isfinite(t_s) || !std::isfinite(position_incr)) return;
+  if (!points_.empty() && t_s < points_.back().t_s) points_.clear();
+  points_.push_back({t_s, position_incr});
+  while (!points_.empty() && points_.front().t_s < t_s - max_window_s_) points_.pop_front();
+}
+
+std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
+                                           std::optional<double> mean_incr) const {
+  std::vector<std::string> out;
+  if (points_.empty() || rows < 2) return out;
+  constexpr int kLabel = 9;  // "+12.345 |"
+  const int columns = width - kLabel - 1;
+  if (columns < 10) return out;
+  const double t_end = points_.back().t_s;
+  const double t_begin = t_end - window_s;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const auto& p : points_) {
+    if (p.t_s < t_begin) continue;
+    lo = std::min(lo, p.position_incr);
+    hi = std::max(hi, p.position_incr);
+  }
+  if (!(hi >= lo)) return out;
+  if (hi - lo < 1e-3) {  // a pointer at rest: centre it
+    lo -= 5e-4;
+    hi += 5e-4;
+  }
+  const auto row_of = [&](double x) {
+    const int r = static_cast<int>(std::lround((hi - x) / (hi - lo) * (rows - 1)));
+    return std::clamp(r, 0, rows - 1);
+  };
+  std::vector<std::string> grid(static_cast<std::size_t>(rows), std::string(static_cast<std::size_t>(columns), ' '));
+  if (mean_incr && *mean_incr >= lo && *mean_incr <= hi) {
+    std::string& line = grid[static_cast<std::size_t>(row_of(*mean_incr))];
+    for (std::size_t c = 0; c < line.size(); c += 2) line[c] = '-';
+  }
+  // One mark per column: the positions of that column's time bin, min to max.
+  std::vector<double> bin_lo(static_cast<std::size_t>(columns), std::numeric_limits<double>::infinity());
+  std::vector<double> bin_hi(static_cast<std::size_t>(columns), -std::numeric_limits<double>::infinity());
+  for (const auto& p : points_) {
+    if (p.t_s < t_begin) continue;
+    const int c = std::clamp(static_cast<int>(std::floor((p.t_s - t_begin) / window_s * columns)), 0, columns - 1);
+    bin_lo[static_cast<std::size_t>(c)] = std::min(bin_lo[static_cast<std::size_t>(c)], p.position_incr);
+    bin_hi[static_cast<std::size_t>(c)] = std::max(bin_hi[static_cast<std::size_t>(c)], p.position_incr);
+  }
+  for (int c = 0; c < columns; ++c) {
+    if (!(bin_hi[static_cast<std::size_t>(c)] >= bin_lo[static_cast<std::size_t>(c)])) continue;
+    const int top = row_of(bin_hi[static_cast<std::size_t>(c)]);
+    const int bottom = row_of(bin_lo[static_cast<std::size_t>(c)]);
+    for (int r = top; r <= bottom; ++r) grid[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = '*';
+  }
+  for (int r = 0; r < rows; ++r) {
+    char label[32] = "";
+    if (r == 0 || r == rows - 1) {
+      std::snprintf(label, sizeof label, "%+8.3f", r == 0 ? hi : lo);
+    }
+    char prefix[40];
+    std::snprintf(prefix, sizeof prefix, "%8s |", label);
+    out.push_back(prefix + grid[static_cast<std::size_t>(r)]);
+  }
+  return out;
+}
+
+}  // namespace gyrod::tools::gyroctl

@@ -1,0 +1,46 @@
+#pragma once
+// What `gyroctl watch` shows: a model fed with gyrod's records (FRAME, MEASUREMENT,
+// SUMMARY, DROPPED) and two renderings of it: the full screen a surveyor reads at a
+// glance (state in words first, position, mean ± σ, frequency and period, time to the
+// target σ, frames lost, a trace of the swing), and one line per record for a dumb
+// terminal, a log or a script (--lines). Pure functions of the model: testable.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/gyroctl/trace_plot.hpp"
+
+namespace gyrod::tools::gyroctl {
+
+struct WatchModel {
+  std::string source;                     ///< STATUS `source`
+  std::optional<nlohmann::json> frame;    ///< the latest FRAME
+  std::optional<nlohmann::json> running;  ///< MEASUREMENT of the running measurement
+  std::optional<nlohmann::json> summary;  ///< the last SUMMARY
+  std::int64_t records_dropped = 0;       ///< DROPPED: records gyrod could not send us
+  TracePlot trace;
+  double idle_clock_s = 0.0;  ///< time base for frames without `t` (no measurement): the caller's clock
+
+  /// Takes one record; `now_s` is the caller's monotonic clock (for frames without `t`).
+  void take(const nlohmann::json& record, double now_s);
+};
+
+struct ScreenStyle {
+  int width = 80;
+  int height = 24;
+  bool color = true;
+};
+
+/// The screen, one string per line, at most `style.width` visible characters each
+/// (colour escapes come on top when style.color).
+[[nodiscard]] std::vector<std::string> render_watch_screen(const WatchModel& model, const ScreenStyle& style);
+
+/// One line for --lines: a FRAME's values, or a MEASUREMENT's / SUMMARY's event;
+/// empty for records that say nothing to a reader.
+[[nodiscard]] std::string render_watch_line(const nlohmann::json& record);
+
+}  // namespace gyrod::tools::gyroctl
