@@ -1,5 +1,8 @@
 // gyroctl: the surveyor's and admin's client of gyrod. One subcommand per task; see
 // `gyroctl --help` and `gyroctl <subcommand> --help`.
+#include <iostream>
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 #include "tools/gyroctl/subcommands.hpp"
@@ -28,6 +31,22 @@ int main(int argc, char** argv) {
   gyrod::tools::gyroctl::add_north_command(app);
   gyrod::tools::gyroctl::add_record_command(app);
   gyrod::tools::gyroctl::add_calibrate_scale_command(app);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a subcommand ran and failed: it has said why
+  } catch (const CLI::ParseError& e) {
+    // Bad arguments: exit 2 like other bad input (CLI11's own codes are 100+), with the
+    // subcommand's help named so that its examples are one command away.
+    std::string command = "gyroctl";
+    for (const CLI::App* sub = &app; !sub->get_subcommands().empty();) {
+      sub = sub->get_subcommands().front();
+      command += " " + sub->get_name();
+    }
+    std::cerr << "gyroctl: " << e.what() << "\nUsage and examples: " << command << " --help\n";
+    return 2;
+  }
   return 0;
 }

@@ -1,6 +1,7 @@
 // gyroctl north FILE.json [--json]: reads a measurement set, computes the calibration
 // constants, gyro north, W (and E, azimuth, grid bearing when given what they need)
 // with first-order sigmas, the budget of s_W and a Monte Carlo cross-check.
+#include <cerrno>
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -67,7 +68,12 @@ int run_north(const NorthOptions& options) {
     return 2;
   } catch (const SystemError& e) {
     std::cerr << "gyroctl north: " << e.what() << '\n';
-    return 1;
+    // A file that is not there or cannot be opened is bad input like a bad quantity
+    // (exit 2); an I/O error while reading it is the system's (exit 1).
+    const int error = e.error_number();
+    const bool input = error == ENOENT || error == ENOTDIR || error == EISDIR || error == EACCES || error == ELOOP ||
+                       error == ENAMETOOLONG;
+    return input ? 2 : 1;
   }
 }
 
