@@ -45,6 +45,10 @@ int main(int argc, char** argv) {
       sub = sub->get_subcommands().front();
       command += " " + sub->get_name();
     }
+    if (command == "gyroctl" && argc > 1 && argv[1][0] != '-') {
+      std::cerr << "gyroctl: no subcommand '" << argv[1] << "'\nThe subcommands: gyroctl --help\n";
+      return 2;
+    }
     std::cerr << "gyroctl: " << e.what() << "\nUsage and examples: " << command << " --help\n";
     return 2;
   }

@@ -1,0 +1,6 @@
+# tests of tools/gyroctl's socket subcommands (issue 7): the real gyroctl against the
+# shipped gyrod on its simulator, and unit tests of what gyroctl prints.
+add_test(NAME tools.gyroctl_cli
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gyroctl_cli_test.py
+          $<TARGET_FILE:gyroctl> $<TARGET_FILE:gyrod>)
+set_tests_properties(tools.gyroctl_cli PROPERTIES LABELS "tools" TIMEOUT 300)
