@@ -4,3 +4,5 @@ add_test(NAME tools.gyroctl_cli
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gyroctl_cli_test.py
           $<TARGET_FILE:gyroctl> $<TARGET_FILE:gyrod>)
 set_tests_properties(tools.gyroctl_cli PROPERTIES LABELS "tools" TIMEOUT 300)
+
+gyrod_add_gtest(tools_gyroctl_text_test SOURCES gyroctl_text_test.cpp LIBS gyroctl_client)

@@ -1,0 +1,327 @@
+// What gyroctl prints for people and how it reads its input, without gyrod: numbers
+// with sigmas, durations, states, the trace plot, the watch line and screen, the
+// status and results views, and the export's role assignment.
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "tools/gyroctl/export_roles.hpp"
+#include "tools/gyroctl/gyrod_client.hpp"
+#include "tools/gyroctl/measurement_text.hpp"
+#include "tools/gyroctl/results_table.hpp"
+#include "tools/gyroctl/status_view.hpp"
+#include "tools/gyroctl/text_format.hpp"
+#include "tools/gyroctl/trace_plot.hpp"
+#include "tools/gyroctl/watch_view.hpp"
+
+namespace gyrod::tools::gyroctl {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// Visible characters of a UTF-8 line without colour escapes.
+std::size_t visible_width(const std::string& s) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\x1b') {
+      while (i < s.size() && s[i] != 'm') ++i;
+      continue;
+    }
+    if ((static_cast<unsigned char>(s[i]) & 0xC0) != 0x80) ++n;
+  }
+  return n;
+}
+
+TEST(TextFormat, SigmaGivesTheDecimals) {
+  EXPECT_EQ(decimals_for_sigma(0.00021), 5);
+  EXPECT_EQ(decimals_for_sigma(1.3), 1);
+  EXPECT_EQ(decimals_for_sigma(25.0), 0);
+  EXPECT_EQ(decimals_for_sigma(0.0), 4);  // no sigma: the fallback
+  // Two significant digits of sigma, whatever its decade.
+  for (double sigma : {3.7e-7, 4.2e-4, 0.055, 0.61}) {
+    const std::string s = value_sigma(1.0, sigma);
+    const std::string sigma_text = s.substr(s.find("± ") + std::string("± ").size());
+    const double back = std::stod(sigma_text);
+    EXPECT_NEAR(back, sigma, 0.051 * sigma) << s;
+    EXPECT_LE(sigma_text.size(), static_cast<std::size_t>(decimals_for_sigma(sigma) + 2)) << s;
+  }
+}
+
+TEST(TextFormat, ValueWithSigma) {
+  EXPECT_EQ(value_sigma(0.081143, 0.00021), "0.08114 ± 0.00021");
+  EXPECT_EQ(value_sigma(0.081143, 0.00021, 4, true), "+0.08114 ± 0.00021");
+  EXPECT_EQ(value_sigma(-2.5, std::nullopt, 2), "-2.50");
+  EXPECT_EQ(fixed(std::nan(""), 3), "-");
+  // A frequency: tiny sigma on a small value stays readable, value and sigma both there.
+  const std::string omega = value_sigma(0.0138709303, 1.77e-7);
+  EXPECT_THAT(omega, HasSubstr("0.01387093"));
+  EXPECT_THAT(omega, HasSubstr("0.00000018"));
+}
+
+TEST(TextFormat, Durations) {
+  EXPECT_EQ(duration_text(3.25), "3.2 s");
+  EXPECT_EQ(duration_text(42.9), "42 s");
+  EXPECT_EQ(duration_text(130.0), "2 min 10 s");
+  EXPECT_EQ(duration_text(3900.0), "1 h 05 min");
+  EXPECT_EQ(duration_text(-1.0), "0.0 s");
+  EXPECT_EQ(duration_text(INFINITY), "-");
+}
+
+TEST(TextFormat, PeriodAndStates) {
+  EXPECT_NEAR(period_s(2.0 * std::numbers::pi / 453.0), 453.0, 1e-9);
+  EXPECT_THAT(state_words("converged"), HasSubstr("you may stop"));
+  EXPECT_THAT(state_words("estimating"), HasSubstr("keep going"));
+  EXPECT_EQ(state_words("something-new"), "something-new");  // a newer gyrod's state shown as it is
+}
+
+TEST(TextFormat, ShortSource) {
+  EXPECT_EQ(short_source("sim"), "sim");
+  EXPECT_EQ(short_source(R"(v4l2:/dev/video0 ({"format":{"width":640,"height":480,"pixelformat":"GREY","fps":25}}))"),
+            "v4l2:/dev/video0 640x480 GREY 25 fps");
+  EXPECT_EQ(short_source("v4l2:/dev/video0 (not json)"), "v4l2:/dev/video0");
+}
+
+TEST(SocketPath, OptionThenEnvironmentThenDefault) {
+  ::unsetenv(kSocketEnvironment);
+  EXPECT_EQ(resolve_socket_path(""), kDefaultSocket);
+  ::setenv(kSocketEnvironment, "/tmp/env.sock", 1);
+  EXPECT_EQ(resolve_socket_path(""), "/tmp/env.sock");
+  EXPECT_EQ(resolve_socket_path("/tmp/option.sock"), "/tmp/option.sock");
+  ::unsetenv(kSocketEnvironment);
+}
+
+TEST(SocketPath, ConnectErrorsNameThePathAndTheFix) {
+  const std::string path = "/run/gyrod/gyrod.sock";
+  EXPECT_THAT(explain_connect_error(path, ENOENT), HasSubstr(path));
+  EXPECT_THAT(explain_connect_error(path, ENOENT), HasSubstr("systemctl status gyrod"));
+  EXPECT_THAT(explain_connect_error(path, ECONNREFUSED), HasSubstr("nothing listens"));
+  EXPECT_THAT(explain_connect_error(path, EACCES), HasSubstr("permission denied on " + path));
+  EXPECT_THAT(explain_connect_error(path, EIO), HasSubstr(std::strerror(EIO)));
+}
+
+TEST(GyrodClientTest, NoSocketIsASystemErrorWithTheFix) {
+  try {
+    GyrodClient client("/nonexistent-dir/gyrod.sock");
+    FAIL() << "connected to nothing";
+  } catch (const SystemError& e) {
+    EXPECT_EQ(e.error_number(), ENOENT);
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent-dir/gyrod.sock"));
+    EXPECT_THAT(e.what(), HasSubstr("is gyrod running"));
+  }
+  EXPECT_THROW(GyrodClient(std::string(200, 'x')), InputError);  // longer than sun_path
+}
+
+TEST(TracePlotTest, SwingFillsTheRowsAndTheMeanIsDashed) {
+  TracePlot plot;
+  const double omega = 2.0 * std::numbers::pi / 60.0;
+  for (int i = 0; i <= 1200; ++i) plot.add(i * 0.1, 0.5 + 6.0 * std::sin(omega * i * 0.1));
+  const int width = 60;
+  const int rows = 7;
+  const auto lines = plot.render(width, rows, 120.0, 0.5);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(rows));
+  for (const auto& l : lines) EXPECT_EQ(l.size(), static_cast<std::size_t>(width)) << l;
+  // The extremes label the top and bottom rows; every row is reached by the swing.
+  EXPECT_THAT(lines.front(), HasSubstr("+6.500"));
+  EXPECT_THAT(lines.back(), HasSubstr("-5.500"));
+  for (const auto& l : lines) EXPECT_THAT(l, HasSubstr("*")) << l;
+  // The mean 0.5 sits in the middle row: dashes there, none elsewhere.
+  EXPECT_THAT(lines[rows / 2], HasSubstr("- -"));
+  EXPECT_THAT(lines[0].substr(10), Not(HasSubstr("- -")));
+}
+
+TEST(TracePlotTest, EarlierTimeStartsANewTraceAndNothingGivesNothing) {
+  TracePlot plot;
+  EXPECT_TRUE(plot.render(60, 5, 60.0, std::nullopt).empty());
+  plot.add(100.0, 5.0);
+  plot.add(0.0, -3.0);  // a new measurement
+  plot.add(1.0, -3.0);
+  const auto lines = plot.render(60, 5, 60.0, std::nullopt);
+  ASSERT_EQ(lines.size(), 5U);
+  EXPECT_THAT(lines.front(), Not(HasSubstr("+5.000")));         // the old trace is gone
+  EXPECT_TRUE(plot.render(15, 5, 60.0, std::nullopt).empty());  // too narrow to draw
+}
+
+json frame(double t, double position, std::optional<double> mean, const std::string& state) {
+  json f = {{"class", "FRAME"},
+            {"seq", 10},
+            {"t", t},
+            {"position", position},
+            {"position_px", 320.0 + 15.625 * position},
+            {"state", state},
+            {"frames_lost", 3},
+            {"measurement", "20250301-101502-gyro"}};
+  if (mean) {
+    f["mean"] = *mean;
+    f["mean_sigma"] = 0.00042;
+    f["omega"] = 2.0 * std::numbers::pi / 453.0;
+    f["omega_sigma"] = 1e-6;
+    f["time_to_target"] = 75.0;
+  }
+  return f;
+}
+
+TEST(WatchView, LineCarriesTheNumbersAReaderNeeds) {
+  const std::string early = render_watch_line(frame(12.5, 1.23456, std::nullopt, "acquiring"));
+  EXPECT_THAT(early, HasSubstr("t 12.50 s"));
+  EXPECT_THAT(early, HasSubstr("position +1.23"));
+  EXPECT_THAT(early, Not(HasSubstr("mean")));  // no value yet: nothing made up
+  EXPECT_THAT(early, HasSubstr("lost 3"));
+  const std::string later = render_watch_line(frame(200.0, -4.0, 0.08114, "estimating"));
+  EXPECT_THAT(later, HasSubstr("mean +0.08114 ± 0.00042"));
+  EXPECT_THAT(later, HasSubstr("period 453.00 s"));
+  EXPECT_THAT(later, HasSubstr("target σ in 1 min 15 s"));
+  EXPECT_THAT(render_watch_line(frame(400.0, 0, 0.08114, "converged")), Not(HasSubstr("target σ in")));
+  EXPECT_EQ(render_watch_line({{"class", "VERSION"}}), "");
+  EXPECT_THAT(render_watch_line({{"class", "SUMMARY"}, {"id", "x"}, {"end", "stopped"}, {"frames", 9}}),
+              HasSubstr("x ended (stopped)"));
+}
+
+TEST(WatchView, ScreenFitsTheTerminalAndSaysTheState) {
+  WatchModel model;
+  model.source = "sim";
+  for (int i = 0; i < 600; ++i) model.take(frame(i * 0.5, 6.0 * std::sin(i * 0.02), 0.08114, "converged"), i * 0.5);
+  for (const int width : {40, 80, 132}) {
+    const auto lines = render_watch_screen(model, {.width = width, .height = 24, .color = true});
+    ASSERT_FALSE(lines.empty());
+    EXPECT_LE(lines.size(), 24U);
+    std::string all;
+    for (const auto& l : lines) {
+      EXPECT_LE(visible_width(l), static_cast<std::size_t>(width)) << l;
+      all += l + "\n";
+    }
+    if (width >= 80) {
+      EXPECT_THAT(all, HasSubstr("you may stop"));
+      EXPECT_THAT(all, HasSubstr("0.08114"));
+      EXPECT_THAT(all, HasSubstr("*"));  // the trace
+    }
+  }
+  const auto plain = render_watch_screen(model, {.width = 80, .height = 24, .color = false});
+  for (const auto& l : plain) EXPECT_EQ(l.find('\x1b'), std::string::npos) << l;
+}
+
+TEST(StatusView, IdleAndRunning) {
+  json status = {
+      {"class", "STATUS"}, {"release", "0.1.0"}, {"source", "sim"},  {"state", "idle"}, {"source_state", "streaming"},
+      {"fps", 25.0},       {"frames", 1000},     {"frames_lost", 2}, {"clients", 1},    {"uptime", 40.0},
+      {"journal", "ok"},   {"recovered", 0}};
+  const std::string idle = status_text(status, "/tmp/x.sock");
+  EXPECT_THAT(idle, HasSubstr("/tmp/x.sock"));
+  EXPECT_THAT(idle, HasSubstr("sim"));
+  status["journal"] = "failing";
+  EXPECT_THAT(status_text(status, "/tmp/x.sock"), HasSubstr("FAILING: measurements are not crash-safe"));
+  status.update(frame(100.0, 2.0, 0.08114, "estimating"));
+  status["class"] = "STATUS";
+  status["kind"] = "gyro";
+  const std::string running = status_text(status, "/tmp/x.sock");
+  EXPECT_THAT(running, HasSubstr("20250301-101502-gyro"));
+  EXPECT_THAT(running, HasSubstr("0.08114 ± 0.00042"));
+}
+
+json results_fixture() {
+  return json::array({
+      {{"id", "a-tape"}, {"kind", "tape-zero"}, {"end", "stopped"}, {"mean", -0.42}, {"mean_sigma", 0.001}},
+      {{"id", "b-gyro"}, {"kind", "gyro"}, {"end", "stopped"}, {"alpha_s", 307.2}, {"mean", 0.08}},
+      {{"id", "c-gyro"}, {"kind", "gyro"}, {"end", "stopped"}, {"alpha_s", 307.0}, {"mean", 1.2}},
+      {{"id", "d-track"}, {"kind", "tracking"}, {"end", "stopped"}, {"w1k", 0.0133}},
+      {{"id", "e-azimuth"}, {"kind", "gyro"}, {"end", "stopped"}, {"alpha_s", 307.1}, {"z", 42.3}, {"mean", 0.5}},
+  });
+}
+
+TEST(ResultsTable, OneRowPerResultWithItsNumbers) {
+  const json results = results_fixture();
+  const std::string table = results_table(results);
+  std::vector<std::string> lines;
+  for (std::size_t b = 0, e; (e = table.find('\n', b)) != std::string::npos; b = e + 1) {
+    lines.push_back(table.substr(b, e - b));
+  }
+  ASSERT_EQ(lines.size(), results.size() + 1);  // a header
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_THAT(lines[i + 1], HasSubstr(results[i]["id"].get<std::string>()));
+  }
+  EXPECT_THAT(lines[1], HasSubstr("-0.4200 ± 0.0010"));
+  EXPECT_THAT(lines[2], HasSubstr("307.2"));
+  EXPECT_THAT(results_table(json::array()), HasSubstr("no"));  // says there is nothing
+}
+
+TEST(MeasurementText, StartedAndSummary) {
+  const json started = {{"class", "MEASUREMENT"},
+                        {"event", "started"},
+                        {"id", "m1"},
+                        {"kind", "gyro"},
+                        {"started", "2025-03-01T10:15:02Z"},
+                        {"alpha_s", 307.2},
+                        {"note", "setting 1"}};
+  const std::string s = started_text(started);
+  EXPECT_THAT(s, HasSubstr("m1"));
+  EXPECT_THAT(s, HasSubstr("alpha_s 307.2"));
+  EXPECT_THAT(s, HasSubstr("setting 1"));
+  json summary = frame(453.0, 0.0, 0.08114, "converged");
+  summary.update({{"class", "SUMMARY"}, {"id", "m1"}, {"kind", "gyro"}, {"end", "stopped"}, {"frames", 11325}});
+  const std::string text = summary_text(summary);
+  EXPECT_THAT(text, HasSubstr("0.08114 ± 0.00042"));
+  EXPECT_THAT(text, HasSubstr("453"));
+  summary.erase("mean");
+  EXPECT_THAT(summary_text(summary), HasSubstr("not determined"));
+}
+
+TEST(ExportRolesTest, IdsTakeTheirRolesByKind) {
+  const json results = results_fixture();
+  const ExportRoles roles = assign_roles({"e-azimuth", "c-gyro", "d-track", "b-gyro", "a-tape"}, {}, results);
+  EXPECT_EQ(roles.tape_zero, "a-tape");
+  EXPECT_EQ(roles.gyro1, "b-gyro");  // oldest first, whatever the order listed
+  EXPECT_EQ(roles.gyro2, "c-gyro");
+  EXPECT_EQ(roles.tracking, "d-track");
+  EXPECT_EQ(roles.azimuth, "e-azimuth");
+  json request;
+  add_roles(roles, request);
+  EXPECT_EQ(request, json({{"tape_zero", "a-tape"},
+                           {"gyro1", "b-gyro"},
+                           {"gyro2", "c-gyro"},
+                           {"tracking", "d-track"},
+                           {"azimuth", "e-azimuth"}}));
+  // A named role wins, the listed gyro result fills the other setting.
+  ExportRoles named;
+  named.gyro1 = "c-gyro";
+  const ExportRoles mixed = assign_roles({"b-gyro"}, named, results);
+  EXPECT_EQ(mixed.gyro1, "c-gyro");
+  EXPECT_EQ(mixed.gyro2, "b-gyro");
+  EXPECT_FALSE(mixed.tape_zero);  // left to gyrod
+}
+
+TEST(ExportRolesTest, BadIdsAreNamed) {
+  const json results = results_fixture();
+  const auto message = [&](const std::vector<std::string>& ids, const ExportRoles& named) {
+    try {
+      (void)assign_roles(ids, named, results);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(message({"zz"}, {}), HasSubstr("zz: no such result"));
+  ExportRoles unknown;
+  unknown.tracking = "yy";
+  EXPECT_THAT(message({}, unknown), HasSubstr("yy: no such result"));
+  ExportRoles other;
+  other.tape_zero = "b-gyro";
+  EXPECT_THAT(message({"a-tape"}, other), HasSubstr("two results for tape-zero"));
+  json more = results;
+  more.push_back({{"id", "f-gyro"}, {"kind", "gyro"}, {"alpha_s", 306.9}});
+  try {
+    (void)assign_roles({"b-gyro", "c-gyro", "f-gyro"}, {}, more);
+    ADD_FAILURE() << "three settings accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("more than two"));
+  }
+}
+
+}  // namespace
+}  // namespace gyrod::tools::gyroctl
