@@ -41,7 +41,10 @@ std::string source_state_words(const std::string& state) {
 std::string status_text(const json& s, const std::string& socket) {
   std::ostringstream o;
   const auto row = [&o](const std::string& label, const std::string& value) {
-    o << "  " << label << std::string(label.size() < 13 ? 13 - label.size() : 1, ' ') << value << '\n';
+    // Pad by characters, not bytes: labels may hold a σ (two bytes in UTF-8).
+    std::size_t width = 0;
+    for (const char c : label) width += (static_cast<unsigned char>(c) & 0xC0) != 0x80 ? 1 : 0;
+    o << "  " << label << std::string(width < 13 ? 13 - width : 1, ' ') << value << '\n';
   };
   o << "gyrod " << text(s, "release") << " on " << socket << ", up " << duration_text(number(s, "uptime").value_or(0))
     << ", " << count(s, "clients") << " client(s)\n";
@@ -87,9 +90,9 @@ std::string status_text(const json& s, const std::string& socket) {
     row("amplitude", amp);
   }
   if (text(s, "state") == "converged") {
-    row("time to σ", "reached");
+    row("to target σ", "reached");
   } else if (const auto t = number(s, "time_to_target")) {
-    row("time to σ", "about " + duration_text(*t));
+    row("to target σ", "about " + duration_text(*t));
   }
   return o.str();
 }

@@ -223,6 +223,18 @@ TEST(StatusView, IdleAndRunning) {
   const std::string running = status_text(status, "/tmp/x.sock");
   EXPECT_THAT(running, HasSubstr("20250301-101502-gyro"));
   EXPECT_THAT(running, HasSubstr("0.08114 ± 0.00042"));
+  // The values line up in one column, whatever characters the labels hold.
+  std::vector<std::size_t> columns;
+  for (std::size_t b = 0, e; (e = running.find('\n', b)) != std::string::npos; b = e + 1) {
+    const std::string line = running.substr(b, e - b);
+    if (line.rfind("  ", 0) != 0 || line.size() < 16) continue;
+    std::size_t i = 2;
+    while (i < line.size() && !(line[i] == ' ' && line[i + 1] == ' ')) ++i;
+    while (i < line.size() && line[i] == ' ') ++i;
+    columns.push_back(visible_width(line.substr(0, i)));
+  }
+  ASSERT_GE(columns.size(), 5U);
+  for (const auto c : columns) EXPECT_EQ(c, columns.front()) << running;
 }
 
 json results_fixture() {
