@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       "  gyroctl record check.gyrodrec --seconds 60   record the camera's frames for a replay\n"
       "  gyroctl calibrate-scale --live   propose the [scale] config from the current frame\n"
       "  gyroctl <subcommand> --help      what a subcommand does and takes, with examples\n"
-      "gyrod's socket: --socket PATH on each subcommand, or $GYROD_SOCKET (default /run/gyrod/gyrod.sock)."};
+      "gyrod's socket: --socket PATH on each subcommand, or $GYROD_SOCKET (default /run/gyrod/gyrod.sock).\n"
+      "Exit status: 0 done, 1 gyrod refused or cannot be reached, 2 bad arguments or input. docs/gyroctl.md"};
   app.require_subcommand(1);
   gyrod::tools::gyroctl::add_watch_command(app);
   gyrod::tools::gyroctl::add_status_command(app);
