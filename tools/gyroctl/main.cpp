@@ -1,5 +1,8 @@
 // gyroctl: the surveyor's and admin's client of gyrod. One subcommand per task; see
 // `gyroctl --help` and `gyroctl <subcommand> --help`.
+#include <iostream>
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 #include "tools/gyroctl/subcommands.hpp"
@@ -7,10 +10,48 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "gyroctl: the client of gyrod, the gyro display reader.\n"
-      "  gyroctl north FILE.json          calibration constants, gyro north and azimuth with sigmas\n"
-      "  gyroctl <subcommand> --help      what a subcommand does and takes"};
+      "  gyroctl watch                    the live view: position, mean ± sigma, period, \"you may stop\"\n"
+      "  gyroctl status                   what gyrod is doing (source, fps, frames lost, journal, fit)\n"
+      "  gyroctl start gyro --alpha-s 307.2   start a measurement (tape-zero, gyro, tracking)\n"
+      "  gyroctl stop                     end it and print its result\n"
+      "  gyroctl results                  the finished measurements\n"
+      "  gyroctl export -o set.json       the measurement set for gyroctl north\n"
+      "  gyroctl north set.json           calibration constants, gyro north and azimuth with sigmas\n"
+      "  gyroctl record check.gyrodrec --seconds 60   record the camera's frames for a replay\n"
+      "  gyroctl calibrate-scale --live   propose the [scale] config from the current frame\n"
+      "  gyroctl <subcommand> --help      what a subcommand does and takes, with examples\n"
+      "gyrod's socket: --socket PATH on each subcommand, or $GYROD_SOCKET (default /run/gyrod/gyrod.sock).\n"
+      "Exit status: 0 done, 1 gyrod refused or cannot be reached, 2 bad arguments or input. docs/gyroctl.md"};
   app.require_subcommand(1);
+  gyrod::tools::gyroctl::add_watch_command(app);
+  gyrod::tools::gyroctl::add_status_command(app);
+  gyrod::tools::gyroctl::add_start_command(app);
+  gyrod::tools::gyroctl::add_stop_command(app);
+  gyrod::tools::gyroctl::add_results_command(app);
+  gyrod::tools::gyroctl::add_export_command(app);
   gyrod::tools::gyroctl::add_north_command(app);
-  CLI11_PARSE(app, argc, argv);
+  gyrod::tools::gyroctl::add_record_command(app);
+  gyrod::tools::gyroctl::add_calibrate_scale_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a subcommand ran and failed: it has said why
+  } catch (const CLI::ParseError& e) {
+    // Bad arguments: exit 2 like other bad input (CLI11's own codes are 100+), with the
+    // subcommand's help named so that its examples are one command away.
+    std::string command = "gyroctl";
+    for (const CLI::App* sub = &app; !sub->get_subcommands().empty();) {
+      sub = sub->get_subcommands().front();
+      command += " " + sub->get_name();
+    }
+    if (command == "gyroctl" && argc > 1 && argv[1][0] != '-') {
+      std::cerr << "gyroctl: no subcommand '" << argv[1] << "'\nThe subcommands: gyroctl --help\n";
+      return 2;
+    }
+    std::cerr << "gyroctl: " << e.what() << "\nUsage and examples: " << command << " --help\n";
+    return 2;
+  }
   return 0;
 }
