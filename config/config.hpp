@@ -31,6 +31,10 @@ struct SourceConfig {
   Kind kind = Kind::sim;
   std::string path;  ///< the V4L2 device (v4l2) or the recording (replay); empty for sim
   Pacing speed;      ///< pacing of replay sources
+  /// Drill and test facility: faults the fake V4L2 device injects into a replay or the
+  /// simulator, e.g. "unplug@100:0.5,gap@300:5" (capture/fault_plan.hpp). Empty: none.
+  /// A camera cannot be faulted this way (the loader rejects the key for v4l2 sources).
+  std::string faults;
 
   bool operator==(const SourceConfig&) const = default;
 };

@@ -45,9 +45,19 @@ void read_source(TomlSection s, Config& c) {
              }
            });
   const Pacing speed = c.source.speed;
+  const std::string faults = c.source.faults;
   c.source = parse_source_uri(uri);
   c.source.speed = speed;
+  c.source.faults = faults;
   read_pacing(s, "speed", c.source.speed);
+  // The grammar belongs to capture (capture::parse_fault_plan), which config may not
+  // use: gyrod checks it when it starts (exit 2 naming source.faults).
+  s.string("faults", c.source.faults, "a drill, e.g. \"unplug@100:0.5\" (docs/config.md)");
+  if (!c.source.faults.empty() && c.source.kind == SourceConfig::Kind::v4l2) {
+    s.problem("faults",
+              "faults are injected by the fake V4L2 device, so only into replay: and sim sources; remove the key "
+              "for a camera (unplug the cable for a real drill)");
+  }
   s.finish();
 }
 

@@ -66,8 +66,10 @@ std::unique_ptr<LedBackend> default_leds(const config::LedConfig& leds) {
 void apply_overrides(const Options& o, config::Config& c) {
   if (!o.replay.empty()) {
     const config::Pacing speed = c.source.speed;
+    const std::string faults = c.source.faults;  // a drill applies to the replay too
     c.source = config::parse_source_uri("replay:" + o.replay);
     c.source.speed = speed;
+    c.source.faults = faults;
   }
   if (!o.speed.empty()) {
     const config::Pacing pacing = config::parse_pacing(o.speed);

@@ -89,6 +89,12 @@ MeasurementPipeline::MeasurementPipeline(const config::Config& config)
   };
 }
 
+MeasurementPipeline::MeasurementPipeline(const config::Config& config,
+                                         const std::function<void(capture::CaptureOptions&)>& adjust)
+    : MeasurementPipeline(config) {
+  if (adjust) adjust(options_);
+}
+
 MeasurementPipeline::~MeasurementPipeline() {
   stop();
 }

@@ -9,6 +9,7 @@
 // warm-up, no lock shared with the capture thread.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,6 +27,9 @@ class MeasurementPipeline final : public Pipeline {
  public:
   /// Maps and validates the configuration (InputError naming the key); opens nothing yet.
   explicit MeasurementPipeline(const config::Config& config);
+  /// As above, then `adjust` edits the capture options mapped from the config: for
+  /// benches and tests (e.g. clock timestamps on the fake device), not the daemon.
+  MeasurementPipeline(const config::Config& config, const std::function<void(capture::CaptureOptions&)>& adjust);
   ~MeasurementPipeline() override;
 
   void start(Heartbeat& heartbeat) override;
@@ -35,6 +39,11 @@ class MeasurementPipeline final : public Pipeline {
   [[nodiscard]] SourceState source_state() const override;
   [[nodiscard]] std::string describe_source() const override;
   void stop() override;
+
+  /// The capture timestamp (s, on the capture's clock: Frame::timestamp_s) of the
+  /// running measurement's first frame, where its t = 0; empty before that frame.
+  /// Processing thread only.
+  [[nodiscard]] std::optional<double> measurement_origin_s() const { return first_timestamp_s_; }
 
  private:
   void fill_reading(const capture::Frame& frame, FrameRecord& record);

@@ -1,7 +1,9 @@
 #include "daemon/pipeline_settings.hpp"
 
+#include "capture/fault_plan.hpp"
 #include "capture/pixel_format.hpp"
 #include "config/source_uri.hpp"
+#include "core/error.hpp"
 
 namespace gyrod::daemon {
 
@@ -64,6 +66,19 @@ capture::CaptureOptions capture_options(const config::Config& config) {
     options.pacing = to_capture_pacing(config.sim.speed);
   } else {
     options.pacing = to_capture_pacing(config.source.speed);
+  }
+  if (!config.source.faults.empty()) {
+    // The loader rejects faults for a camera; --replay can still turn the source into one.
+    if (config.source.kind == config::SourceConfig::Kind::v4l2) {
+      throw InputError(
+          "source.faults: faults are injected by the fake V4L2 device, so only into replay: and sim "
+          "sources; remove the key for a camera");
+    }
+    try {
+      options.faults = capture::parse_fault_plan(config.source.faults);
+    } catch (const InputError& e) {
+      throw InputError(std::string("source.faults: ") + e.what());
+    }
   }
   return options;
 }

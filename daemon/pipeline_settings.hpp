@@ -21,7 +21,8 @@ namespace gyrod::daemon {
 [[nodiscard]] std::string capture_source(const config::Config& config);
 
 /// Capture options: camera format, size, rate and controls; the pacing of a replay or
-/// of the simulator; the simulation itself for `sim`.
+/// of the simulator; the simulation itself for `sim`; the drill's faults
+/// ([source] faults; InputError naming the key if they do not parse).
 [[nodiscard]] capture::CaptureOptions capture_options(const config::Config& config);
 
 /// The readout's configuration from [scale] and [pointer]. For the `sim` source the

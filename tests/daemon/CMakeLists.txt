@@ -47,3 +47,29 @@ gyrod_add_gtest(daemon_replay_e2e_test
   LABELS threads)
 add_dependencies(daemon_replay_e2e_test gyrod)
 target_compile_definitions(daemon_replay_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
+
+# TEST ONLY: the shipped gyrod's pipeline with LEDs written to a file ($GYROD_FAKE_LEDS).
+add_executable(gyrod_with_file_leds gyrod_with_file_leds.cpp)
+gyrod_target_defaults(gyrod_with_file_leds)
+target_link_libraries(gyrod_with_file_leds PRIVATE gyrod_daemon)
+
+# The shipped gyrod's real pipeline when things go wrong: camera unplug/replug and the
+# other drill faults, SIGKILL and journal recovery, SIGTERM and the LEDs' exit state.
+gyrod_add_gtest(daemon_pipeline_faults_test
+  SOURCES gyrod_pipeline_faults_test.cpp child_process.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support gyrod_capture gyrod_sim
+  LABELS threads)
+add_dependencies(daemon_pipeline_faults_test gyrod gyrod_with_file_leds)
+target_compile_definitions(daemon_pipeline_faults_test PRIVATE
+  GYROD_BIN="$<TARGET_FILE:gyrod>"
+  GYROD_WITH_FILE_LEDS_BIN="$<TARGET_FILE:gyrod_with_file_leds>")
+
+# No allocation per frame on the integrated path (replaces the global operator new).
+gyrod_add_gtest(daemon_pipeline_allocation_test
+  SOURCES measurement_pipeline_allocation_test.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support
+  LABELS threads)
+
+gyrod_add_gtest(daemon_pipeline_settings_test
+  SOURCES pipeline_settings_test.cpp
+  LIBS gyrod_daemon)

@@ -1,0 +1,98 @@
+// bench_daemon_long_run_rss: issue 7's "RSS <= 64 MiB after a simulated 2-hour
+// measurement". The shipped gyrod as the service runs it (socket with one WATCH client
+// reading every frame, journal on) on the `sim` source: 7200 s of the gyro set at
+// 25 fps = 180,000 frames, paced `max`; the fitter is sized for 2 h (its default,
+// fit_config.hpp). A recording of that length would be 55 GB, so the simulator renders
+// the frames (on the fake device's thread, ~1 ms each): its memory is in the figure.
+// VmRSS and VmHWM from /proc/PID/status along the way, ru_maxrss from wait4 at the end.
+//   bench_daemon_long_run_rss [frames]   (default 180000; ~4 min on this machine)
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "bench/daemon/daemon_bench_support.hpp"
+
+namespace {
+
+using namespace gyrod::daemon::bench;
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long long target_frames = argc > 1 ? std::atoll(argv[1]) : 180000;
+  if (target_frames < 1000) {
+    std::fprintf(stderr, "usage: bench_daemon_long_run_rss [frames >= 1000, default 180000]\n");
+    return 2;
+  }
+  ScratchDir dir("long-run-rss");
+  const auto params = bench_simulation(target_frames);
+  char sim[256];
+  std::snprintf(sim, sizeof sim,
+                "[source]\nuri = \"sim\"\n[sim]\npreset = \"gyro\"\nspeed = \"max\"\nduration_s = %.3f\nfps = 25.0\n",
+                params.timing.duration_s);
+  const auto config = write_config(dir.path(), params.scene, sim);
+  const auto t0 = Clock::now();
+  GyrodProcess gyrod({"--config", config.string()}, (dir.path() / "gyrod.stdout").string(),
+                     (dir.path() / "gyrod.stderr").string(), std::nullopt);
+  auto client = connect_and_watch((dir.path() / "gyrod.sock").string(), std::chrono::seconds(20));
+  std::atomic<long long> frames{0};
+  std::atomic<bool> summary{false};
+  std::thread reader([&] {
+    char buffer[1 << 16];
+    for (;;) {
+      const ssize_t n = ::recv(client.get(), buffer, sizeof buffer, 0);
+      if (n <= 0) break;
+      const std::string_view chunk(buffer, static_cast<std::size_t>(n));
+      for (std::size_t at = 0; (at = chunk.find("\"class\":\"FRAME\"", at)) != std::string_view::npos; ++at) {
+        frames.fetch_add(1, std::memory_order_relaxed);
+      }
+      if (chunk.find("\"class\":\"SUMMARY\"") != std::string_view::npos) summary = true;
+    }
+  });
+
+  std::printf("gyrod (service: socket, journal, 1 WATCH client), sim source, gyro set, %lld frames at max pacing\n",
+              target_frames);
+  std::printf("%10s %10s %12s %12s %8s\n", "wall s", "frames", "VmRSS MiB", "VmHWM MiB", "fps");
+  ProcMemory last{};
+  long long next_report = 0;
+  long long frames_before = 0;
+  auto last_report = Clock::now();
+  for (;;) {
+    const auto m = process_memory(gyrod.pid());
+    if (!m || m->rss_kib == 0) break;  // exited (a zombie has no VmRSS)
+    last = *m;
+    const long long n = frames.load();
+    if (n >= next_report) {
+      const auto now = Clock::now();
+      const double dt = std::chrono::duration<double>(now - last_report).count();
+      std::printf("%10.1f %10lld %12.1f %12.1f %8.0f\n", std::chrono::duration<double>(now - t0).count(), n,
+                  static_cast<double>(m->rss_kib) / 1024.0, static_cast<double>(m->hwm_kib) / 1024.0,
+                  dt > 0 ? static_cast<double>(n - frames_before) / dt : 0.0);
+      std::fflush(stdout);
+      next_report = n + target_frames / 10;
+      frames_before = n;
+      last_report = now;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  rusage usage{};
+  const int status = gyrod.wait(&usage);
+  reader.join();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  std::printf("%10.1f %10lld %12.1f %12.1f   (last sample before the exit)\n", wall, frames.load(),
+              static_cast<double>(last.rss_kib) / 1024.0, static_cast<double>(last.hwm_kib) / 1024.0);
+  std::printf("exit status %d, SUMMARY %s, %lld frames received\n", status, summary.load() ? "received" : "MISSING",
+              frames.load());
+  std::printf("peak RSS over the whole run (ru_maxrss): %.1f MiB; target (issue 7) <= 64 MiB: %s\n", peak_mib,
+              peak_mib <= 64.0 ? "met" : "MISSED");
+  return status == 0 && summary.load() ? 0 : 1;
+}

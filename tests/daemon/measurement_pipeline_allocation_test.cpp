@@ -1,0 +1,238 @@
+// No allocation per frame after warm-up on the integrated path: the daemon in-process
+// (Daemon: processing loop, socket server with a WATCH client, journal) around the
+// shipped MeasurementPipeline on the `sim` source, paced `max`. This binary replaces
+// the global operator new; allocations are counted on the processing thread only,
+// from frame kWarmUp on for kCounted frames: MeasurementPipeline::next (capture pop,
+// grey view or MJPEG decode, readout, fit, the record), the loop's bookkeeping, the
+// journal's and the socket's publishers (lock-free pushes), and the --stdout publisher
+// (serialising the same record to /dev/null). Other threads are counted too and
+// shown, not checked: with the `sim` source the simulator allocates twice per frame on
+// the fake device's thread (its per-frame random streams), which a camera does not.
+// With an MJPEG source, libturbojpeg's own buffers come from malloc, not operator new,
+// and are not counted (its decode is measured by bench_capture_mjpeg_decode).
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <thread>
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "capture/pixel_format.hpp"
+#include "config/config_loader.hpp"
+#include "daemon/daemon.hpp"
+#include "daemon/gpiod_led_backend.hpp"
+#include "daemon/log.hpp"
+#include "daemon/measurement_pipeline.hpp"
+#include "daemon/publisher.hpp"
+#include "daemon/unique_fd.hpp"
+#include "tests/daemon/temp_dir.hpp"
+#include "tests/daemon/test_client.hpp"
+
+namespace {
+
+thread_local bool t_counting = false;
+thread_local bool t_test_thread = false;  // the test's own client: not gyrod
+std::atomic<bool> g_any_thread{false};
+std::atomic<long> g_counted{0};      // on the processing thread in the window
+std::atomic<long> g_all_threads{0};  // on every thread in the window
+
+void* counted(std::size_t size) {
+  if (t_counting) g_counted.fetch_add(1, std::memory_order_relaxed);
+  if (g_any_thread.load(std::memory_order_relaxed) && !t_test_thread) {
+    g_all_threads.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+
+void* counted_aligned(std::size_t size, std::align_val_t alignment) {
+  if (t_counting) g_counted.fetch_add(1, std::memory_order_relaxed);
+  if (g_any_thread.load(std::memory_order_relaxed) && !t_test_thread) {
+    g_all_threads.fetch_add(1, std::memory_order_relaxed);
+  }
+  const auto a = static_cast<std::size_t>(alignment);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+
+}  // namespace
+
+// NOLINTBEGIN(cppcoreguidelines-no-malloc): the point of this file
+void* operator new(std::size_t size) {
+  return counted(size);
+}
+void* operator new[](std::size_t size) {
+  return counted(size);
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return counted(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return counted(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  return counted_aligned(size, alignment);
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return counted_aligned(size, alignment);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+// NOLINTEND(cppcoreguidelines-no-malloc)
+
+namespace gyrod::daemon {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kWarmUp = 150;   // frames: buffers faulted in, the readout locked on
+constexpr int kCounted = 500;  // frames counted
+
+// The shipped pipeline; opens and closes the counting window on the processing
+// thread, and serialises each frame for --stdout too.
+class CountingPipeline final : public Pipeline {
+ public:
+  CountingPipeline(const config::Config& config, bool mjpeg)
+      : inner_(config,
+               [mjpeg](capture::CaptureOptions& o) {
+                 if (mjpeg) o.fake_formats = {capture::PixelFormat::mjpeg};
+               }),
+        null_(::open("/dev/null", O_WRONLY | O_CLOEXEC)),
+        stream_(null_.get()) {}
+
+  void start(Heartbeat& heartbeat) override { inner_.start(heartbeat); }
+  StepResult next(std::chrono::milliseconds timeout, PipelineFrame& out) override {
+    if (frames_ == kWarmUp && !t_counting) {
+      g_counted = 0;
+      g_all_threads = 0;
+      t_counting = true;
+      g_any_thread = true;
+    }
+    const StepResult r = inner_.next(timeout, out);
+    if (r == StepResult::frame) {
+      stream_.frame(out.record);
+      if (++frames_ == kWarmUp + kCounted) {
+        t_counting = false;
+        g_any_thread = false;
+        counted_frames_ = kCounted;
+      }
+    } else if (r == StepResult::end_of_stream) {
+      t_counting = false;
+      g_any_thread = false;
+    }
+    return r;
+  }
+  void begin_measurement(const MeasurementSetup& setup) override { inner_.begin_measurement(setup); }
+  FitFields end_measurement() override { return inner_.end_measurement(); }
+  [[nodiscard]] SourceState source_state() const override { return inner_.source_state(); }
+  [[nodiscard]] std::string describe_source() const override { return inner_.describe_source(); }
+  void stop() override { inner_.stop(); }
+
+  [[nodiscard]] int counted_frames() const { return counted_frames_; }
+  [[nodiscard]] bool stdout_healthy() const { return stream_.healthy(); }
+
+ private:
+  MeasurementPipeline inner_;
+  UniqueFd null_;
+  StreamPublisher stream_;
+  int frames_ = 0;
+  int counted_frames_ = 0;
+};
+
+class SilentNotifier final : public Notifier {
+ public:
+  void notify(const std::string&) override {}
+  [[nodiscard]] std::optional<std::chrono::microseconds> watchdog_interval() const override { return std::nullopt; }
+};
+
+struct Count {
+  long processing = 0;
+  long all_threads = 0;
+  int frames = 0;
+  std::int64_t client_frames = 0;
+};
+
+Count run(bool mjpeg) {
+  testing::TempDir dir;
+  const std::string path = dir / "gyrod.toml";
+  // The simulator: duration for the window plus a second; tape-zero (period ~84 s).
+  std::ofstream(path) << "[source]\nuri = \"sim\"\n[sim]\npreset = \"tape-zero\"\nspeed = \"max\"\nduration_s = "
+                      << (kWarmUp + kCounted + 25) / 25.0 << "\n[camera]\nformat = \"" << (mjpeg ? "MJPG" : "GREY")
+                      << "\"\n[socket]\npath = \"" << (dir / "gyrod.sock") << "\"\n[journal]\ndirectory = \""
+                      << (dir / "state") << "\"\nfsync_interval_s = 0.2\n";
+  const config::Config config = config::load_config_file(path);
+  SilentNotifier notifier;
+  auto pipeline = std::make_unique<CountingPipeline>(config, mjpeg);
+  CountingPipeline& probe = *pipeline;
+  Daemon daemon(DaemonOptions{config, false, true}, std::move(pipeline), std::make_unique<NoLedBackend>(), notifier);
+  int status = -1;
+  std::thread runner([&] { status = daemon.run(-1); });
+  Count c;
+  t_test_thread = true;
+  {
+    testing::TestClient client(config.socket.path, 20000ms);
+    client.send_line(R"({"class":"WATCH"})");
+    while (const auto line = client.read_line(20000ms)) {
+      if (line->find("\"class\":\"FRAME\"") != std::string::npos) ++c.client_frames;
+    }
+  }
+  t_test_thread = false;
+  runner.join();
+  EXPECT_EQ(status, 0);
+  EXPECT_TRUE(probe.stdout_healthy());
+  c.processing = g_counted.load();
+  c.all_threads = g_all_threads.load();
+  c.frames = probe.counted_frames();
+  return c;
+}
+
+class PipelineAllocations : public ::testing::TestWithParam<bool> {};
+
+TEST_P(PipelineAllocations, NoneOnTheProcessingThreadAfterWarmUp) {
+  log::set_threshold(log::Level::warning);
+  const Count c = run(GetParam());
+  ASSERT_EQ(c.frames, kCounted) << "the window was not filled; the source ended early";
+  EXPECT_GT(c.client_frames, kWarmUp) << "the socket client got no frames: nothing was published";
+  EXPECT_EQ(c.processing, 0) << c.processing << " allocations in " << kCounted << " frames on the processing thread";
+  std::printf("%s: %ld allocations on the processing thread, %ld on all threads in %d frames\n",
+              GetParam() ? "MJPEG" : "GREY", c.processing, c.all_threads, c.frames);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, PipelineAllocations, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "Mjpeg" : "Grey"; });
+
+}  // namespace
+}  // namespace gyrod::daemon
