@@ -4,12 +4,14 @@
 // the measurement going on and the lost frames counted; SIGKILL mid-measurement and a
 // restart that recovers the journal; SIGTERM ending cleanly with the LEDs in their
 // exit state. Clients talk over the real socket. The replay is a simulated tape-zero
-// measurement (known truth) as an image-sequence directory, rendered once.
+// measurement (known truth) as an image-sequence directory, rendered once: 40 s at
+// 12.5 fps, about half a period, long enough for the fit to publish a mean.
 //
 // Wall-clock independence: every count is checked by conservation (frames + lost =
 // the source's frames) or against the truth by sequence number, never by timing; the
 // waits are for events, with generous deadlines.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -44,7 +46,8 @@ using Clock = std::chrono::steady_clock;
 const std::string kShipped = GYROD_BIN;
 const std::string kWithFileLeds = GYROD_WITH_FILE_LEDS_BIN;
 
-constexpr std::int64_t kFrames = 300;  // 12 s at 25 fps
+constexpr double kFps = 12.5;
+constexpr std::int64_t kFrames = 500;  // 40 s
 
 struct Truth {
   double t_s = 0.0;
@@ -60,13 +63,14 @@ class Recording {
   }
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const sim::SceneParams& scene() const { return params_.scene; }
+  [[nodiscard]] const core::OscillationModel& signal() const { return params_.signal; }
   [[nodiscard]] const std::vector<Truth>& truth() const { return truth_; }
 
  private:
   Recording() {
     sim::apply_signal_preset(params_, "tape-zero");
-    params_.timing.fps = 25.0;
-    params_.timing.duration_s = static_cast<double>(kFrames - 1) / 25.0;
+    params_.timing.fps = kFps;
+    params_.timing.duration_s = static_cast<double>(kFrames - 1) / kFps;
     params_.seed = 3;
     sim::MeasurementSimulator simulator(params_);
     path_ = dir_ / "seq";
@@ -96,6 +100,12 @@ std::vector<json> parse_ndjson(const std::string& text) {
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) out.push_back(json::parse(line));
   return out;
+}
+
+std::int64_t count_samples(const std::string& journal) {
+  std::int64_t n = 0;
+  for (std::size_t at = 0; (at = journal.find("\"class\":\"SAMPLE\"", at)) != std::string::npos; ++at) ++n;
+  return n;
 }
 
 std::string last_line(const std::string& text) {
@@ -166,11 +176,12 @@ class PipelineFaults : public ::testing::Test {
   TempDir dir_;
 };
 
-// The cable pulled before frame 100 (4 s into the measurement) and back 0.5 s later,
-// with the replay at 4x (100 frames/s): the capture sees the device vanish, waits,
-// reopens it and the measurement goes on; the frames due meanwhile are lost and counted.
+// The cable pulled before frame 100 (8 s into the measurement) and back 0.5 s later,
+// with the replay at 8x (100 frames/s): the capture sees the device vanish, waits,
+// reopens it and the measurement goes on; the frames due meanwhile are lost and counted,
+// and the SUMMARY's mean still matches the simulator's truth within 3 sigma.
 TEST_F(PipelineFaults, CameraUnplugAndReplugMidMeasurement) {
-  const std::string config = write_config("speed = 4\nfaults = \"unplug@100:0.5\"\n");
+  const std::string config = write_config("speed = 8\nfaults = \"unplug@100:0.5\"\n");
   auto gyrod = spawn(kShipped, {"--config", config}, "gyrod");
   TestClient watcher(socket_path(), 20000ms);
   request(watcher, R"({"class":"WATCH"})", "WATCH");
@@ -226,6 +237,17 @@ TEST_F(PipelineFaults, CameraUnplugAndReplugMidMeasurement) {
   EXPECT_EQ(summary->at("frames").get<std::int64_t>() + lost, last_seq + 1);
   EXPECT_LE(last_seq, kFrames - 1);
   EXPECT_EQ(frames.back().at("frames_lost"), lost);
+
+  // The fit over both sides of the outage (half a period): the truth within 3 sigma.
+  ASSERT_TRUE(summary->contains("mean") && summary->contains("mean_sigma")) << summary->dump();
+  const double mean = summary->at("mean");
+  const double sigma = summary->at("mean_sigma");
+  EXPECT_GT(sigma, 0.0);
+  EXPECT_LT(sigma, 0.05) << "too uncertain for the 3 sigma check to mean anything";
+  EXPECT_LE(std::abs(mean - Recording::get().signal().mean_incr), 3.0 * sigma) << "mean " << mean << " +- " << sigma;
+  std::printf("unplug: %lld frames, %lld lost; mean %.5f +- %.5f incr, truth %.5f\n",
+              static_cast<long long>(summary->at("frames").get<std::int64_t>()), static_cast<long long>(lost), mean,
+              sigma, Recording::get().signal().mean_incr);
 }
 
 // Every kind of camera trouble the fake device can show, on the acceptance checks' call
@@ -277,7 +299,11 @@ TEST_F(PipelineFaults, SigkillMidMeasurementThenRestartRecoversTheJournal) {
       id = frame->at("measurement");
       ++seen;
     }
-    std::this_thread::sleep_for(1000ms);  // journal.fsync_interval_s = 0.2: all that is on disk
+    // What the journal thread has written survives SIGKILL (a power loss only what it
+    // synced, every 0.2 s here): wait for every seen frame to be in the file, by event.
+    const std::string written = dir_ / ("state/journal/" + id + ".ndjson");
+    const auto deadline = Clock::now() + 60s;
+    while (count_samples(read_file(written)) < seen && Clock::now() < deadline) std::this_thread::sleep_for(20ms);
     ASSERT_FALSE(gyrod->wait(0ms)) << "the replay ended before the kill";
     gyrod->signal(SIGKILL);
     EXPECT_EQ(gyrod->wait(10s), 128 + SIGKILL);
