@@ -187,6 +187,10 @@ std::optional<ProcMemory> process_memory(pid_t pid) {
       any = true;
     } else if (line.rfind("VmHWM:", 0) == 0) {
       m.hwm_kib = std::stol(line.substr(6));
+    } else if (line.rfind("RssAnon:", 0) == 0) {
+      m.anon_kib = std::stol(line.substr(8));
+    } else if (line.rfind("RssFile:", 0) == 0) {
+      m.file_kib = std::stol(line.substr(8));
     }
   }
   if (!any) return std::nullopt;

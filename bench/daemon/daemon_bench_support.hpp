@@ -77,8 +77,10 @@ class GyrodProcess {
 [[nodiscard]] double stat_cpu_s(const std::string& path);
 
 struct ProcMemory {
-  long rss_kib = 0;  ///< VmRSS
-  long hwm_kib = 0;  ///< VmHWM: peak resident set
+  long rss_kib = 0;   ///< VmRSS
+  long hwm_kib = 0;   ///< VmHWM: peak resident set
+  long anon_kib = 0;  ///< RssAnon: the process's own memory (heap, stacks, buffers)
+  long file_kib = 0;  ///< RssFile: mapped files, nearly all shared-library pages
 };
 [[nodiscard]] std::optional<ProcMemory> process_memory(pid_t pid);
 

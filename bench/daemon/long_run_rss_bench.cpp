@@ -4,7 +4,10 @@
 // 25 fps = 180,000 frames, paced `max`; the fitter is sized for 2 h (its default,
 // fit_config.hpp). A recording of that length would be 55 GB, so the simulator renders
 // the frames (on the fake device's thread, ~1 ms each): its memory is in the figure.
-// VmRSS and VmHWM from /proc/PID/status along the way, ru_maxrss from wait4 at the end.
+// VmRSS and VmHWM from /proc/PID/status along the way, ru_maxrss from wait4 at the end;
+// VmRSS split into RssAnon (gyrod's own memory: heap, stacks, frame buffers, the fit's
+// samples) and RssFile (mapped files: nearly all the pages of the ~250 shared libraries
+// that OpenCV's imgcodecs and videoio pull in on Debian 12).
 //   bench_daemon_long_run_rss [frames]   (default 180000; ~4 min on this machine)
 #include <atomic>
 #include <chrono>
@@ -23,6 +26,10 @@ namespace {
 
 using namespace gyrod::daemon::bench;
 using Clock = std::chrono::steady_clock;
+
+double mib(long kib) {
+  return static_cast<double>(kib) / 1024.0;
+}
 
 }  // namespace
 
@@ -60,7 +67,8 @@ int main(int argc, char** argv) {
 
   std::printf("gyrod (service: socket, journal, 1 WATCH client), sim source, gyro set, %lld frames at max pacing\n",
               target_frames);
-  std::printf("%10s %10s %12s %12s %8s\n", "wall s", "frames", "VmRSS MiB", "VmHWM MiB", "fps");
+  std::printf("%10s %10s %12s %12s %12s %12s %8s\n", "wall s", "frames", "VmRSS MiB", "VmHWM MiB", "RssAnon MiB",
+              "RssFile MiB", "fps");
   ProcMemory last{};
   long long next_report = 0;
   long long frames_before = 0;
@@ -73,8 +81,8 @@ int main(int argc, char** argv) {
     if (n >= next_report) {
       const auto now = Clock::now();
       const double dt = std::chrono::duration<double>(now - last_report).count();
-      std::printf("%10.1f %10lld %12.1f %12.1f %8.0f\n", std::chrono::duration<double>(now - t0).count(), n,
-                  static_cast<double>(m->rss_kib) / 1024.0, static_cast<double>(m->hwm_kib) / 1024.0,
+      std::printf("%10.1f %10lld %12.1f %12.1f %12.1f %12.1f %8.0f\n", std::chrono::duration<double>(now - t0).count(),
+                  n, mib(m->rss_kib), mib(m->hwm_kib), mib(m->anon_kib), mib(m->file_kib),
                   dt > 0 ? static_cast<double>(n - frames_before) / dt : 0.0);
       std::fflush(stdout);
       next_report = n + target_frames / 10;
@@ -88,11 +96,13 @@ int main(int argc, char** argv) {
   reader.join();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
-  std::printf("%10.1f %10lld %12.1f %12.1f   (last sample before the exit)\n", wall, frames.load(),
-              static_cast<double>(last.rss_kib) / 1024.0, static_cast<double>(last.hwm_kib) / 1024.0);
+  std::printf("%10.1f %10lld %12.1f %12.1f %12.1f %12.1f   (last sample before the exit)\n", wall, frames.load(),
+              mib(last.rss_kib), mib(last.hwm_kib), mib(last.anon_kib), mib(last.file_kib));
   std::printf("exit status %d, SUMMARY %s, %lld frames received\n", status, summary.load() ? "received" : "MISSING",
               frames.load());
   std::printf("peak RSS over the whole run (ru_maxrss): %.1f MiB; target (issue 7) <= 64 MiB: %s\n", peak_mib,
               peak_mib <= 64.0 ? "met" : "MISSED");
+  std::printf("of it at the end: %.1f MiB gyrod's own (RssAnon), %.1f MiB mapped library pages (RssFile)\n",
+              mib(last.anon_kib), mib(last.file_kib));
   return status == 0 && summary.load() ? 0 : 1;
 }

@@ -27,6 +27,8 @@ struct Pass {
   bool summary = false;
   double wall_s = 0;
   double steady_s = 0;
+  double startup_s = 0;   // spawn -> first FRAME record
+  double teardown_s = 0;  // last FRAME record -> exit reaped
   double cpu_s = 0;
 };
 
@@ -57,7 +59,11 @@ Pass run_once(const std::filesystem::path& dir, const std::filesystem::path& con
   p.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   p.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
             1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-  if (first_frame) p.steady_s = std::chrono::duration<double>(last_frame - *first_frame).count();
+  if (first_frame) {
+    p.steady_s = std::chrono::duration<double>(last_frame - *first_frame).count();
+    p.startup_s = std::chrono::duration<double>(*first_frame - t0).count();
+    p.teardown_s = p.wall_s - std::chrono::duration<double>(last_frame - t0).count();
+  }
   for (std::size_t at = 0; (at = out.find("\"class\":\"FRAME\"", at)) != std::string::npos; ++at) ++p.frames;
   p.summary = out.find("\"class\":\"SUMMARY\"") != std::string::npos;
   return p;
@@ -80,16 +86,17 @@ int main(int argc, char** argv) {
               static_cast<long long>(frames), std::chrono::duration<double>(Clock::now() - r0).count());
   const auto config = write_config(dir.path(), params.scene);
 
-  std::printf("%6s %8s %8s %10s %12s %12s %14s\n", "pass", "status", "frames", "wall s", "fps (wall)", "fps (steady)",
-              "CPU ms/frame");
+  std::printf("%6s %8s %8s %10s %12s %12s %14s %10s %10s\n", "pass", "status", "frames", "wall s", "fps (wall)",
+              "fps (steady)", "CPU ms/frame", "start s", "end s");
   double best = 0;
   bool ok = true;
   for (int pass = 1; pass <= 3; ++pass) {
     const Pass p = run_once(dir.path(), config, recording);
     const double fps_wall = static_cast<double>(p.frames) / p.wall_s;
     const double fps_steady = p.steady_s > 0 ? static_cast<double>(p.frames - 1) / p.steady_s : 0.0;
-    std::printf("%6d %8d %8lld %10.2f %12.0f %12.0f %14.3f\n", pass, p.status, p.frames, p.wall_s, fps_wall, fps_steady,
-                1e3 * p.cpu_s / static_cast<double>(std::max(1LL, p.frames)));
+    std::printf("%6d %8d %8lld %10.2f %12.0f %12.0f %14.3f %10.3f %10.3f\n", pass, p.status, p.frames, p.wall_s,
+                fps_wall, fps_steady, 1e3 * p.cpu_s / static_cast<double>(std::max(1LL, p.frames)), p.startup_s,
+                p.teardown_s);
     ok = ok && p.status == 0 && p.frames == frames && p.summary;
     if (pass > 1) best = std::max(best, fps_wall);
   }

@@ -176,12 +176,14 @@ class PipelineFaults : public ::testing::Test {
   TempDir dir_;
 };
 
-// The cable pulled before frame 100 (8 s into the measurement) and back 0.5 s later,
-// with the replay at 8x (100 frames/s): the capture sees the device vanish, waits,
+// The cable pulled before frame 100 (8 s into the measurement) and back 1 s later
+// (long enough for a STATUS poller on a loaded machine to see the camera away), with
+// the replay at 4x (50 frames/s, so 4 s of the measurement are lost; a 12 s hole
+// leaves the fit still acquiring at the end): the capture sees the device vanish, waits,
 // reopens it and the measurement goes on; the frames due meanwhile are lost and counted,
 // and the SUMMARY's mean still matches the simulator's truth within 3 sigma.
 TEST_F(PipelineFaults, CameraUnplugAndReplugMidMeasurement) {
-  const std::string config = write_config("speed = 8\nfaults = \"unplug@100:0.5\"\n");
+  const std::string config = write_config("speed = 4\nfaults = \"unplug@100:1\"\n");
   auto gyrod = spawn(kShipped, {"--config", config}, "gyrod");
   TestClient watcher(socket_path(), 20000ms);
   request(watcher, R"({"class":"WATCH"})", "WATCH");
@@ -230,7 +232,7 @@ TEST_F(PipelineFaults, CameraUnplugAndReplugMidMeasurement) {
   }
   EXPECT_GT(before, 0);
   EXPECT_GT(after, 0) << "nothing measured after the replug";
-  // 0.5 s of a 100 frames/s replay at least, and every frame accounted for.
+  // 1 s of a 50 frames/s replay at least, and every frame accounted for.
   const std::int64_t lost = summary->at("frames_lost");
   EXPECT_GE(lost, 45);
   EXPECT_GE(widest_gap, 45) << "the outage shows as one gap in seq";
@@ -345,7 +347,7 @@ TEST_F(PipelineFaults, SigkillMidMeasurementThenRestartRecoversTheJournal) {
 // ends with a SUMMARY, clients get it and EOF, the socket goes, and every LED is off.
 // (The LED levels come from gyrod_with_file_leds: the shipped pipeline, file LEDs.)
 TEST_F(PipelineFaults, SigtermEndsCleanlyWithTheLedsInTheirExitState) {
-  const std::string config = write_config("speed = 2\nfaults = \"unplug@50:0.5\"\n");
+  const std::string config = write_config("speed = 2\nfaults = \"unplug@50:1.5\"\n");
   auto gyrod = spawn(kWithFileLeds, {"--config", config}, "gyrod");
   TestClient watcher(socket_path(), 20000ms);
   request(watcher, R"({"class":"WATCH"})", "WATCH");
