@@ -5,7 +5,8 @@
 // buffer queue (REQBUFS, QUERYBUF, mmap, QBUF, DQBUF, STREAMON/OFF) with its owner and
 // state rules and errno values (EINVAL, EBUSY, EAGAIN, EPIPE after the last buffer,
 // ENODEV after an unplug, EIO after a queue error); poll with vb2's readiness rules;
-// controls (FakeControls); MONOTONIC start-of-exposure timestamps and sequence numbers.
+// controls (FakeControls); MONOTONIC timestamps whose TSTAMP_SRC says what they mark
+// (timestamp_source.hpp), and sequence numbers.
 //
 // Frames come from a FrameSource on the device's own driver thread (as a camera runs
 // beside the application), paced by their timestamps or as fast as buffers come back,

@@ -2,11 +2,13 @@
 // UVC-style MJPEG (YCbCr 4:2:2, no Huffman tables) of the simulator's hard scene, with
 // the decoder the processing thread uses. A full colour decode is shown for comparison.
 //   bench_capture_mjpeg_decode [frames]   (default 3000)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
+#include <opencv2/core.hpp>
 #include <turbojpeg.h>
 
 #include "bench_support.hpp"
@@ -58,6 +60,28 @@ int main(int argc, char** argv) {
                     0);
       colour_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
+    // The same frames to grey with libjpeg-turbo's fast integer IDCT (TJFLAG_FASTDCT):
+    // the candidate speed-up, with how far its pixels stray from the accurate decode.
+    cv::Mat fast(480, 640, CV_8UC1);
+    std::vector<double> fast_ms;
+    double fast_max_dn = 0.0;
+    double fast_mean_abs_dn = 0.0;
+    for (int i = 0; i < count; ++i) {
+      const auto& jpeg = jpegs[static_cast<std::size_t>(i) % jpegs.size()];
+      const auto t0 = Clock::now();
+      const int r = tjDecompress2(tj.get(), jpeg.data(), static_cast<unsigned long>(jpeg.size()), fast.data, 640, 640,
+                                  480, TJPF_GRAY, TJFLAG_STOPONWARNING | TJFLAG_FASTDCT);
+      fast_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      if (r != 0) {
+        std::fprintf(stderr, "fast decode failed: %s\n", tjGetErrorStr2(tj.get()));
+        return 1;
+      }
+      if (i < static_cast<int>(jpegs.size())) {
+        decoder.decode(format, jpeg, scratch, out);
+        fast_max_dn = std::max(fast_max_dn, cv::norm(fast, out, cv::NORM_INF));
+        fast_mean_abs_dn += cv::norm(fast, out, cv::NORM_L1) / (640.0 * 480.0) / static_cast<double>(jpegs.size());
+      }
+    }
     const double median = bench::quantile(grey_ms, 0.5);
     const double p99 = bench::quantile(grey_ms, 0.99);
     std::printf(
@@ -65,6 +89,10 @@ int main(int argc, char** argv) {
         "target <= 0.5 ms median   (full colour decode: median %.3f ms)\n",
         quality, static_cast<double>(bytes) / jpegs.size() / 1024.0, median, p99, count,
         bench::quantile(colour_ms, 0.5));
+    std::printf(
+        "    with TJFLAG_FASTDCT -> grey: median %.3f ms, p99 %.3f ms; differs from the accurate IDCT by "
+        "max %.0f DN, mean |d| %.3f DN\n",
+        bench::quantile(fast_ms, 0.5), bench::quantile(fast_ms, 0.99), fast_max_dn, fast_mean_abs_dn);
   }
   return 0;
 }
