@@ -242,6 +242,42 @@ TEST(Recording, ALiveCaptureRecordedReplaysBitForBit) {
   EXPECT_EQ(replay->info().granted.format.pixel_format, PixelFormat::mjpeg);
 }
 
+TEST(Recording, RecordedDequeueTimesReplayAsDequeueTimes) {
+  // A driver without MONOTONIC timestamps: the capture used its dequeue time. A replay
+  // keeps those times and says what they are, instead of passing them off as the driver's.
+  TempDir dir;
+  const auto path = dir.path() / "dequeue.gyrodrec";
+  std::vector<std::int64_t> live;
+  {
+    FakeDeviceConfig device;
+    device.pacing = Pacing::as_fast_as_possible();
+    device.monotonic_timestamps = false;
+    CaptureSettings settings;
+    settings.overflow = OverflowPolicy::block;
+    auto fc = make_fake_capture(std::make_unique<PatternSource>(10), device, settings);
+    std::unique_ptr<recording::Writer> writer;
+    drain(*fc.capture, 20.0, [&](const Frame& f) {
+      if (!writer) writer = std::make_unique<recording::Writer>(path, to_json(fc.capture->info()));
+      EXPECT_EQ(f.raw().timestamp_source, TimestampSource::dequeue_time);
+      writer->append(f.raw());
+      live.push_back(f.raw().timestamp_us);
+    });
+  }
+  ASSERT_EQ(live.size(), 10U);
+  CaptureOptions options;
+  options.pacing = Pacing::as_fast_as_possible();
+  auto replay = open_capture("replay:" + path.string(), options);
+  std::size_t i = 0;
+  drain(*replay, 20.0, [&](const Frame& f) {
+    ASSERT_LT(i, live.size());
+    EXPECT_EQ(f.raw().timestamp_us, live[i++]);
+    EXPECT_EQ(f.raw().timestamp_source, TimestampSource::dequeue_time);
+  });
+  EXPECT_EQ(i, live.size());
+  EXPECT_TRUE(replay->info().driver_timestamps);  // the fake's clock is MONOTONIC; the source says the rest
+  EXPECT_EQ(replay->info().timestamp_source, TimestampSource::dequeue_time);
+}
+
 // v4l2-ctl --stream-to-hdr: per frame a big-endian 'Vhdr' and a big-endian length.
 void write_hdr(const std::filesystem::path& path, const std::vector<std::vector<std::uint8_t>>& frames) {
   std::ofstream out(path, std::ios::binary);
