@@ -184,6 +184,12 @@ TEST(Recording, SomethingElseIsNotTakenForARecording) {
   }
 }
 
+std::unique_ptr<Capture> replay_as_fast_as_possible(const std::filesystem::path& path) {
+  CaptureOptions options;
+  options.pacing = Pacing::as_fast_as_possible();
+  return open_capture("replay:" + path.string(), options);
+}
+
 struct Seen {
   std::int64_t sequence = 0;
   std::int64_t timestamp_us = 0;
@@ -223,9 +229,7 @@ TEST(Recording, ALiveCaptureRecordedReplaysBitForBit) {
   }
   ASSERT_EQ(live.size(), 51U);
   ASSERT_EQ(live.front().sequence, 5);
-  CaptureOptions options;
-  options.pacing = Pacing::as_fast_as_possible();
-  auto replay = open_capture("replay:" + path.string(), options);
+  auto replay = replay_as_fast_as_possible(path);
   std::size_t i = 0;
   drain(*replay, 20.0, [&](const Frame& f) {
     ASSERT_LT(i, live.size());
@@ -264,9 +268,7 @@ TEST(Recording, RecordedDequeueTimesReplayAsDequeueTimes) {
     });
   }
   ASSERT_EQ(live.size(), 10U);
-  CaptureOptions options;
-  options.pacing = Pacing::as_fast_as_possible();
-  auto replay = open_capture("replay:" + path.string(), options);
+  auto replay = replay_as_fast_as_possible(path);
   std::size_t i = 0;
   drain(*replay, 20.0, [&](const Frame& f) {
     ASSERT_LT(i, live.size());
