@@ -11,12 +11,15 @@
 // Also shown: stamp -> the processing thread done with the frame (readout and fit).
 //   bench_daemon_capture_to_socket_latency [seconds] [clients]   (default 30 s, 1)
 // Pin everything to one core with: taskset -c 1 bench_daemon_capture_to_socket_latency
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <poll.h>
@@ -91,6 +94,7 @@ struct Run {
   std::vector<double> processed_ms;  // stamp -> processing thread done
   long long frames = 0;
   int status = -1;
+  std::vector<std::pair<double, std::size_t>> worst;  // (stamp -> client recv ms, seq), the 5 slowest
 };
 
 Run run(const std::filesystem::path& dir, const std::filesystem::path& recording, std::int64_t frames, bool mjpeg,
@@ -153,7 +157,10 @@ Run run(const std::filesystem::path& dir, const std::filesystem::path& recording
     if (stamp_s[i] == 0.0 || received_s[i] == 0.0) continue;
     result.total_ms.push_back(1e3 * (received_s[i] - stamp_s[i]));
     result.processed_ms.push_back(1e3 * (processed_s[i] - stamp_s[i]));
+    result.worst.emplace_back(result.total_ms.back(), i);
   }
+  std::sort(result.worst.begin(), result.worst.end(), std::greater<>());
+  if (result.worst.size() > 5) result.worst.resize(5);
   result.frames = static_cast<long long>(result.total_ms.size());
   return result;
 }
@@ -194,6 +201,9 @@ int main(int argc, char** argv) {
                 r.frames, quantile(r.total_ms, 0.5), p99, quantile(r.total_ms, 1.0), quantile(r.processed_ms, 0.5),
                 quantile(r.processed_ms, 0.99), quantile(r.processed_ms, 1.0));
     ok = ok && r.status == 0 && r.frames > frames / 2;
+    std::printf("       slowest frames (seq: ms):");
+    for (const auto& [ms, seq] : r.worst) std::printf(" %zu: %.2f", seq, ms);
+    std::printf("\n");
   }
   std::printf("capture-to-socket latency p99 at 25 fps: %.3f ms (worse format); target (issue 7) <= 5 ms: %s\n",
               worst_p99, worst_p99 <= 5.0 ? "met" : "MISSED");
