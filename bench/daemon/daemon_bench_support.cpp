@@ -216,6 +216,15 @@ UniqueFd connect_and_watch(const std::string& socket_path, std::chrono::millisec
   }
 }
 
+long long StreamCounter::feed(std::string_view chunk) {
+  window_.append(chunk);
+  long long n = 0;
+  for (std::size_t at = 0; (at = window_.find(needle_, at)) != std::string::npos; at += needle_.size()) ++n;
+  const std::size_t keep = std::min(window_.size(), needle_.size() - 1);
+  window_.erase(0, window_.size() - keep);
+  return n;
+}
+
 double quantile(std::vector<double>& samples, double q) {
   if (samples.empty()) return 0.0;
   std::sort(samples.begin(), samples.end());

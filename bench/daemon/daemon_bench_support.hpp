@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <sys/resource.h>
@@ -86,6 +88,18 @@ struct ProcMemory {
 
 /// Connects to gyrod's socket (retrying until `timeout`) and sends WATCH.
 [[nodiscard]] UniqueFd connect_and_watch(const std::string& socket_path, std::chrono::milliseconds timeout);
+
+/// Counts `needle` in a byte stream read in chunks, also where a chunk boundary splits it.
+class StreamCounter {
+ public:
+  explicit StreamCounter(std::string needle) : needle_(std::move(needle)) {}
+  /// Occurrences that end in `chunk`.
+  long long feed(std::string_view chunk);
+
+ private:
+  std::string needle_;
+  std::string window_;  // the previous chunk's last needle.size() - 1 bytes, then this chunk
+};
 
 /// The `q` quantile of `samples` (sorted in place); 0 if empty.
 double quantile(std::vector<double>& samples, double q);

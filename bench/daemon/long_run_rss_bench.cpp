@@ -54,14 +54,14 @@ int main(int argc, char** argv) {
   std::atomic<bool> summary{false};
   std::thread reader([&] {
     char buffer[1 << 16];
+    StreamCounter frame_records("\"class\":\"FRAME\"");
+    StreamCounter summary_records("\"class\":\"SUMMARY\"");
     for (;;) {
       const ssize_t n = ::recv(client.get(), buffer, sizeof buffer, 0);
       if (n <= 0) break;
       const std::string_view chunk(buffer, static_cast<std::size_t>(n));
-      for (std::size_t at = 0; (at = chunk.find("\"class\":\"FRAME\"", at)) != std::string_view::npos; ++at) {
-        frames.fetch_add(1, std::memory_order_relaxed);
-      }
-      if (chunk.find("\"class\":\"SUMMARY\"") != std::string_view::npos) summary = true;
+      frames.fetch_add(frame_records.feed(chunk), std::memory_order_relaxed);
+      if (summary_records.feed(chunk) > 0) summary = true;
     }
   });
 
