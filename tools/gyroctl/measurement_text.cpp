@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "tools/gyroctl/record_fields.hpp"
 #include "tools/gyroctl/text_format.hpp"
 
 namespace gyrod::tools::gyroctl {
@@ -9,18 +10,6 @@ namespace gyrod::tools::gyroctl {
 namespace {
 
 using nlohmann::json;
-
-std::optional<double> number(const json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) return std::nullopt;
-  return it->get<double>();
-}
-
-std::string text(const json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_string()) return {};
-  return it->get<std::string>();
-}
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "tools/gyroctl/record_fields.hpp"
 #include "tools/gyroctl/text_format.hpp"
 
 namespace gyrod::tools::gyroctl {
@@ -12,18 +13,6 @@ namespace gyrod::tools::gyroctl {
 namespace {
 
 using nlohmann::json;
-
-std::optional<double> number(const json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) return std::nullopt;
-  return it->get<double>();
-}
-
-std::string text(const json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_string()) return {};
-  return it->get<std::string>();
-}
 
 std::size_t width_of(const std::string& s) {
   return static_cast<std::size_t>(
