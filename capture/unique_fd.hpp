@@ -1,5 +1,5 @@
 #pragma once
-// Owns an ordinary kernel file descriptor (files, eventfds); closes it once.
+// Owns an ordinary kernel file descriptor (files, sockets, eventfds); closes it once.
 
 #include <utility>
 
@@ -22,6 +22,9 @@ class UniqueFd {
 
   [[nodiscard]] int get() const { return fd_; }
   [[nodiscard]] bool valid() const { return fd_ >= 0; }
+  explicit operator bool() const { return valid(); }
+  /// Gives the descriptor up without closing it.
+  int release() { return std::exchange(fd_, -1); }
   void reset(int fd = -1) {
     if (fd_ >= 0) ::close(fd_);
     fd_ = fd;

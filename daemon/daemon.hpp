@@ -13,12 +13,12 @@
 #include <atomic>
 #include <memory>
 
+#include "capture/unique_fd.hpp"
 #include "config/config.hpp"
 #include "daemon/daemon_stats.hpp"
 #include "daemon/led_controller.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/systemd_notifier.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 
@@ -55,7 +55,7 @@ class Daemon {
   Notifier& notifier_;
   DaemonStats stats_;
   Heartbeat heartbeat_;
-  UniqueFd wake_;
+  capture::UniqueFd wake_;
   std::atomic<bool> stop_requested_{false};
 };
 

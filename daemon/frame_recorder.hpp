@@ -195,9 +195,9 @@ class FrameRecorder final : public FrameTap {
 
   RecorderSettings settings_;
   FrameRing ring_;
-  Handoff<Control> controls_;  ///< processing thread -> recorder thread
-  Handoff<Outcome> outcomes_;  ///< recorder thread -> processing thread (polled)
-  UniqueFd frames_wake_;       ///< eventfd: a frame was pushed into the ring
+  Handoff<Control> controls_;      ///< processing thread -> recorder thread
+  Handoff<Outcome> outcomes_;      ///< recorder thread -> processing thread (polled)
+  capture::UniqueFd frames_wake_;  ///< eventfd: a frame was pushed into the ring
   std::atomic<bool> stopping_{false};
 
   // Processing thread only.

@@ -10,6 +10,7 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include "capture/unique_fd.hpp"
 #include "config/config_loader.hpp"
 #include "config/source_uri.hpp"
 #include "core/error.hpp"
@@ -18,7 +19,6 @@
 #include "daemon/log.hpp"
 #include "daemon/protocol.hpp"
 #include "daemon/systemd_notifier.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 
@@ -105,7 +105,7 @@ int check_config(const std::string& path) {
 
 // Signals arrive through a signalfd read by the main loop: blocked in every thread,
 // so none of them is ever interrupted by a handler.
-UniqueFd block_signals() {
+capture::UniqueFd block_signals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
@@ -113,7 +113,7 @@ UniqueFd block_signals() {
   sigaddset(&set, SIGHUP);
   if (::pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) throw SystemError("pthread_sigmask", errno);
   ::signal(SIGPIPE, SIG_IGN);  // a vanished reader is an EPIPE to handle, not a death
-  UniqueFd fd(::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK));
+  capture::UniqueFd fd(::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK));
   if (!fd) throw SystemError("signalfd", errno);
   return fd;
 }
@@ -156,7 +156,7 @@ int gyrod_main(int argc, char** argv, const GyrodHooks& hooks) {
   }
 
   try {
-    UniqueFd signals = block_signals();
+    capture::UniqueFd signals = block_signals();
     std::unique_ptr<Pipeline> pipeline;
     try {
       pipeline = hooks.make_pipeline(config);

@@ -38,8 +38,8 @@ inline int tsan_fence_token;
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include "capture/unique_fd.hpp"
 #include "core/error.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 
@@ -86,7 +86,7 @@ class Handoff {
   }
 
   moodycamel::ReaderWriterQueue<T> queue_;
-  UniqueFd wake_;
+  capture::UniqueFd wake_;
   std::atomic<std::uint64_t> refused_{0};
 };
 

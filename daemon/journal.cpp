@@ -31,7 +31,7 @@ void make_directory(const std::string& path) {
 }
 
 void sync_directory(const std::string& path) {
-  UniqueFd dir(::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  capture::UniqueFd dir(::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (dir) ::fsync(dir.get());  // makes a new file's directory entry durable
 }
 
@@ -154,7 +154,7 @@ void Journal::handle(const JournalOpen& e) {
   open_id_ = e.info.id;
   last_frame_.reset();
   const std::string path = path_of(e.info.id);
-  file_ = UniqueFd(::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0640));
+  file_ = capture::UniqueFd(::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0640));
   if (!file_) {
     fail("creating " + path, errno);
     return;
@@ -196,7 +196,7 @@ void Journal::handle(const JournalMeta& e) {
   }
   // A finished measurement: append to its file and sync at once (rare, small).
   const std::string path = path_of(e.id);
-  UniqueFd other(::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC));
+  capture::UniqueFd other(::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC));
   if (!other) {
     fail("opening " + path + " to annotate it", errno);
     return;

@@ -13,11 +13,11 @@
 #include <thread>
 #include <variant>
 
+#include "capture/unique_fd.hpp"
 #include "daemon/daemon_stats.hpp"
 #include "daemon/handoff.hpp"
 #include "daemon/json_writer.hpp"
 #include "daemon/records.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 
@@ -74,7 +74,7 @@ class Journal {
   std::atomic<bool> stopping_{false};
 
   // Journal thread only.
-  UniqueFd file_;
+  capture::UniqueFd file_;
   MeasurementId open_id_;
   JsonWriter pending_;  ///< serialised, not yet written
   bool unsynced_ = false;

@@ -9,13 +9,13 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "capture/unique_fd.hpp"
 #include "core/error.hpp"
 #include "daemon/journal_format.hpp"
 #include "daemon/journal_reader.hpp"
 #include "daemon/json_writer.hpp"
 #include "daemon/log.hpp"
 #include "daemon/record_serializer.hpp"
-#include "daemon/unique_fd.hpp"
 #include "daemon/utc_time.hpp"
 #include "daemon/write_all.hpp"
 
@@ -91,7 +91,7 @@ JournalScan scan_and_recover(const std::string& journal_directory) {
 
   for (const auto& file : files) {
     const std::string path = file.string();
-    UniqueFd fd(::open(path.c_str(), O_RDWR | O_CLOEXEC));
+    capture::UniqueFd fd(::open(path.c_str(), O_RDWR | O_CLOEXEC));
     if (!fd) {
       log::warning("journal: cannot open %s: %s", path.c_str(), std::strerror(errno));
       continue;

@@ -6,10 +6,10 @@
 #include <chrono>
 #include <string>
 
+#include "capture/unique_fd.hpp"
 #include "daemon/events.hpp"
 #include "daemon/handoff.hpp"
 #include "daemon/json_writer.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 

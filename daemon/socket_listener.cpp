@@ -37,7 +37,7 @@ sockaddr_un address_of(const std::string& path) {
 
 // True if a server answers on `path`.
 bool someone_listens(const std::string& path) {
-  UniqueFd probe(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+  capture::UniqueFd probe(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!probe) return false;
   const sockaddr_un address = address_of(path);
   return ::connect(probe.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
@@ -114,7 +114,7 @@ SocketListener::SocketListener(const config::SocketConfig& config) : path_(confi
     if (::unlink(path_.c_str()) != 0) throw SystemError("removing stale socket " + path_, errno);
   }
 
-  fd_ = UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  fd_ = capture::UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
   if (!fd_) throw SystemError("socket(AF_UNIX)", errno);
   // The socket file appears with mode 0600 whatever the umask; the final mode is set
   // below. The directory check above keeps others out of the short window in between.

@@ -10,8 +10,8 @@
 
 #include <sys/types.h>
 
+#include "capture/unique_fd.hpp"
 #include "config/config.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 
@@ -29,7 +29,7 @@ class SocketListener {
 
  private:
   std::string path_;
-  UniqueFd fd_;
+  capture::UniqueFd fd_;
   dev_t device_ = 0;  ///< the socket file we created, so we only ever unlink our own
   ino_t inode_ = 0;
 };

@@ -36,13 +36,13 @@ void add_to_epoll(int epoll, int fd, std::uint32_t events, std::uint64_t key) {
 }  // namespace
 
 struct SocketServer::Client {
-  Client(ClientId id_, UniqueFd fd_, const ucred& peer_, std::size_t buffer_bytes, std::size_t max_line)
+  Client(ClientId id_, capture::UniqueFd fd_, const ucred& peer_, std::size_t buffer_bytes, std::size_t max_line)
       : id(id_), fd(std::move(fd_)), peer(peer_), out(buffer_bytes) {
     in.reserve(max_line + 1);
   }
 
   ClientId id;
-  UniqueFd fd;
+  capture::UniqueFd fd;
   ucred peer;
   OutputBuffer out;
   std::string in;
@@ -143,7 +143,7 @@ void SocketServer::run(std::chrono::milliseconds flush_timeout) {
 
 void SocketServer::accept_clients() {
   for (;;) {
-    UniqueFd fd(::accept4(listener_.fd(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
+    capture::UniqueFd fd(::accept4(listener_.fd(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
     if (!fd) {
       if (errno == EAGAIN || errno == EINTR) return;
       if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {

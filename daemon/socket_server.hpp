@@ -22,6 +22,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "capture/unique_fd.hpp"
 #include "config/config.hpp"
 #include "daemon/daemon_stats.hpp"
 #include "daemon/events.hpp"
@@ -29,7 +30,6 @@
 #include "daemon/json_writer.hpp"
 #include "daemon/measurement_set.hpp"
 #include "daemon/socket_listener.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon {
 
@@ -94,8 +94,8 @@ class SocketServer {
   Handoff<Command>& commands_;
   DaemonStats& stats_;
   SocketListener listener_;
-  UniqueFd epoll_;
-  UniqueFd stop_fd_;
+  capture::UniqueFd epoll_;
+  capture::UniqueFd stop_fd_;
   std::atomic<bool> stop_requested_{false};
   bool more_events_ = false;
   std::optional<std::chrono::steady_clock::time_point> accept_paused_until_;  ///< after EMFILE

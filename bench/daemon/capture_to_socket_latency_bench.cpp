@@ -115,7 +115,7 @@ Run run(const std::filesystem::path& dir, const std::filesystem::path& recording
   Run result;
   std::thread runner([&] { result.status = daemon.run(-1); });
 
-  std::vector<UniqueFd> fds;
+  std::vector<gyrod::capture::UniqueFd> fds;
   for (int i = 0; i < clients; ++i) {
     fds.push_back(connect_and_watch(config.socket.path, std::chrono::seconds(20)));
   }

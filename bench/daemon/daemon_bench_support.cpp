@@ -120,7 +120,7 @@ GyrodProcess::GyrodProcess(const std::vector<std::string>& args, const std::stri
   }
   if (stdout_path.empty()) {
     ::close(pipe_fds[1]);
-    stdout_ = UniqueFd(pipe_fds[0]);
+    stdout_ = gyrod::capture::UniqueFd(pipe_fds[0]);
   }
 }
 
@@ -197,13 +197,13 @@ std::optional<ProcMemory> process_memory(pid_t pid) {
   return m;
 }
 
-UniqueFd connect_and_watch(const std::string& socket_path, std::chrono::milliseconds timeout) {
+gyrod::capture::UniqueFd connect_and_watch(const std::string& socket_path, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   std::strncpy(address.sun_path, socket_path.c_str(), sizeof address.sun_path - 1);
   for (;;) {
-    UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+    gyrod::capture::UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
     if (::connect(fd.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) {
       const char watch[] = "{\"class\":\"WATCH\"}\n";
       if (::send(fd.get(), watch, sizeof watch - 1, MSG_NOSIGNAL) != static_cast<ssize_t>(sizeof watch - 1)) {

@@ -15,7 +15,7 @@
 #include <sys/resource.h>
 #include <sys/types.h>
 
-#include "daemon/unique_fd.hpp"
+#include "capture/unique_fd.hpp"
 #include "sim/scene_params.hpp"
 
 namespace gyrod::daemon::bench {
@@ -65,7 +65,7 @@ class GyrodProcess {
  private:
   pid_t pid_ = -1;
   bool reaped_ = false;
-  UniqueFd stdout_;
+  gyrod::capture::UniqueFd stdout_;
 };
 
 /// Path of the shipped gyrod.
@@ -87,7 +87,8 @@ struct ProcMemory {
 [[nodiscard]] std::optional<ProcMemory> process_memory(pid_t pid);
 
 /// Connects to gyrod's socket (retrying until `timeout`) and sends WATCH.
-[[nodiscard]] UniqueFd connect_and_watch(const std::string& socket_path, std::chrono::milliseconds timeout);
+[[nodiscard]] gyrod::capture::UniqueFd connect_and_watch(const std::string& socket_path,
+                                                         std::chrono::milliseconds timeout);
 
 /// Counts `needle` in a byte stream read in chunks, also where a chunk boundary splits it.
 class StreamCounter {

@@ -26,12 +26,12 @@
 #include <unistd.h>
 
 #include "bench/daemon/counting_allocator.hpp"
+#include "capture/unique_fd.hpp"
 #include "daemon/handoff.hpp"
 #include "daemon/log.hpp"
 #include "daemon/publisher.hpp"
 #include "daemon/record_serializer.hpp"
 #include "daemon/socket_server.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace {
 
@@ -103,7 +103,7 @@ BENCHMARK(BM_HandoffPush);
 
 // --stdout: serialise and write (buffered) to /dev/null.
 void BM_StreamPublisher(benchmark::State& state) {
-  UniqueFd null(::open("/dev/null", O_WRONLY | O_CLOEXEC));
+  gyrod::capture::UniqueFd null(::open("/dev/null", O_WRONLY | O_CLOEXEC));
   StreamPublisher publisher(null.get());
   std::int64_t seq = 0;
   const std::uint64_t before = gyrod::bench::allocation_count();
@@ -148,9 +148,9 @@ FanOutResult fan_out(int clients, double fps, std::int64_t frames) {
 
   // Clients: raw sockets read by one thread without allocating; the receive time of
   // each frame is taken for client 0 (all get the same bytes from the same loop).
-  std::vector<UniqueFd> fds;
+  std::vector<gyrod::capture::UniqueFd> fds;
   for (int i = 0; i < clients; ++i) {
-    UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+    gyrod::capture::UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
     sockaddr_un address{};
     address.sun_family = AF_UNIX;
     std::strncpy(address.sun_path, socket.path.c_str(), sizeof address.sun_path - 1);

@@ -9,8 +9,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "capture/unique_fd.hpp"
 #include "daemon/led_controller.hpp"
-#include "daemon/unique_fd.hpp"
 
 namespace gyrod::daemon::testing {
 
@@ -28,7 +28,7 @@ class FileLedBackend final : public LedBackend {
   }
 
  private:
-  UniqueFd fd_;
+  capture::UniqueFd fd_;
   std::array<int, kLedCount> levels_{};
 };
 

@@ -16,7 +16,7 @@
 #include <sys/stat.h>
 #include <sys/un.h>
 
-#include "daemon/unique_fd.hpp"
+#include "capture/unique_fd.hpp"
 #include "tests/daemon/child_process.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
@@ -310,7 +310,7 @@ TEST_F(GyrodE2E, CameraUnplugAndReplugMidMeasurement) {
 // sd_notify: READY, STATUS and WATCHDOG pings, which stop when processing wedges.
 TEST_F(GyrodE2E, WatchdogIsFedOnlyWhileProcessingAdvances) {
   const std::string notify_path = dir_ / "notify";
-  UniqueFd notify(::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+  capture::UniqueFd notify(::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   std::strncpy(address.sun_path, notify_path.c_str(), sizeof address.sun_path - 1);

@@ -21,13 +21,13 @@
 #include <unistd.h>
 
 #include "capture/pixel_format.hpp"
+#include "capture/unique_fd.hpp"
 #include "config/config_loader.hpp"
 #include "daemon/daemon.hpp"
 #include "daemon/gpiod_led_backend.hpp"
 #include "daemon/log.hpp"
 #include "daemon/measurement_pipeline.hpp"
 #include "daemon/publisher.hpp"
-#include "daemon/unique_fd.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
 
@@ -166,7 +166,7 @@ class CountingPipeline final : public Pipeline {
 
  private:
   MeasurementPipeline inner_;
-  UniqueFd null_;
+  capture::UniqueFd null_;
   StreamPublisher stream_;
   int frames_ = 0;
   int counted_frames_ = 0;

@@ -18,7 +18,7 @@ TestClient::TestClient(const std::string& path, std::chrono::milliseconds timeou
   address.sun_family = AF_UNIX;
   std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
   for (;;) {
-    fd_ = UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+    fd_ = capture::UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
     if (::connect(fd_.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) return;
     if (std::chrono::steady_clock::now() > deadline) {
       throw std::runtime_error("cannot connect to " + path + ": " + std::strerror(errno));

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "daemon/unique_fd.hpp"
+#include "capture/unique_fd.hpp"
 
 namespace gyrod::daemon::testing {
 
@@ -35,7 +35,7 @@ class TestClient {
   int pump(const std::function<void(const std::string&)>& on_line);
 
  private:
-  UniqueFd fd_;
+  capture::UniqueFd fd_;
   std::string buffer_;
   bool eof_ = false;
 };

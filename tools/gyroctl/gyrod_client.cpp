@@ -104,7 +104,7 @@ GyrodClient::GyrodClient(const std::string& path, std::chrono::milliseconds time
                      " bytes");
   }
   std::memcpy(address.sun_path, path.data(), path.size());
-  fd_ = daemon::UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+  fd_ = capture::UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!fd_) throw SystemError(std::string("socket(AF_UNIX): ") + std::strerror(errno), errno);
   if (::connect(fd_.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
     const int e = errno;

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "daemon/unique_fd.hpp"
+#include "capture/unique_fd.hpp"
 
 namespace gyrod::tools::gyroctl {
 
@@ -64,7 +64,7 @@ class GyrodClient {
 
  private:
   std::string path_;
-  daemon::UniqueFd fd_;
+  capture::UniqueFd fd_;
   std::string buffer_;
   bool eof_ = false;
   int interrupt_fd_ = -1;

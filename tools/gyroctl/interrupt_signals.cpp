@@ -20,7 +20,7 @@ InterruptSignals::InterruptSignals() {
   if (::sigprocmask(SIG_BLOCK, &set, &previous_) != 0) {
     throw SystemError(std::string("sigprocmask: ") + std::strerror(errno), errno);
   }
-  fd_ = daemon::UniqueFd(::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK));
+  fd_ = capture::UniqueFd(::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK));
   if (!fd_) {
     const int e = errno;
     ::sigprocmask(SIG_SETMASK, &previous_, nullptr);

@@ -6,7 +6,7 @@
 
 #include <signal.h>
 
-#include "daemon/unique_fd.hpp"
+#include "capture/unique_fd.hpp"
 
 namespace gyrod::tools::gyroctl {
 
@@ -23,7 +23,7 @@ class InterruptSignals {
 
  private:
   sigset_t previous_{};
-  daemon::UniqueFd fd_;
+  capture::UniqueFd fd_;
 };
 
 }  // namespace gyrod::tools::gyroctl
