@@ -28,6 +28,7 @@ include(GyrodDependencies)
 include(GyrodCompileOptions)
 
 add_subdirectory(core)
+add_subdirectory(codec)
 add_subdirectory(sim)
 add_subdirectory(capture)
 add_subdirectory(config)

@@ -18,7 +18,7 @@ std::string_view to_string(DecodeStatus status) {
   return "?";
 }
 
-GreyDecoder::GreyDecoder() : jpeg_(make_jpeg_decompressor()) {
+GreyDecoder::GreyDecoder() : jpeg_(codec::make_jpeg_decompressor()) {
   last_jpeg_error_.reserve(256);
 }
 

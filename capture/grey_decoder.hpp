@@ -13,7 +13,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "capture/pixel_format.hpp"
-#include "capture/turbojpeg_handle.hpp"
+#include "codec/turbojpeg_handle.hpp"
 
 namespace gyrod::capture {
 
@@ -34,7 +34,7 @@ class GreyDecoder {
   [[nodiscard]] const std::string& last_jpeg_error() const { return last_jpeg_error_; }
 
  private:
-  TurboJpegHandle jpeg_;
+  codec::TurboJpegHandle jpeg_;
   std::string last_jpeg_error_;
 };
 

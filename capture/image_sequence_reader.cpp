@@ -5,8 +5,6 @@
 #include <cmath>
 #include <fstream>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "capture/image_sequence_format.hpp"
 #include "core/error.hpp"
 
@@ -85,10 +83,8 @@ Reader::Reader(fs::path directory) : directory_(std::move(directory)) {
   }
 }
 
-bool Reader::read(std::size_t index, cv::Mat& grey) const {
-  if (index >= entries_.size()) return false;
-  grey = cv::imread((directory_ / entries_[index].file).string(), cv::IMREAD_GRAYSCALE);
-  return !grey.empty() && grey.type() == CV_8UC1;
+void Reader::read(std::size_t index, cv::Mat& grey) {
+  images_.read(directory_ / entries_.at(index).file, grey);
 }
 
 }  // namespace gyrod::capture::image_sequence

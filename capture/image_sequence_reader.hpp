@@ -9,6 +9,8 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "capture/grey_image_file.hpp"
+
 namespace gyrod::capture::image_sequence {
 
 struct Entry {
@@ -27,13 +29,15 @@ class Reader {
   /// True if sequence numbers come from the file names (so lost frames show as gaps).
   [[nodiscard]] bool numbered_by_file_name() const { return numbered_by_file_name_; }
 
-  /// Reads entry `index` as 8-bit grey (colour is converted); false if it cannot be read.
-  bool read(std::size_t index, cv::Mat& grey) const;
+  /// Reads entry `index` as 8-bit grey (colour is converted). Throws InputError naming
+  /// the file and what is wrong with it; std::out_of_range for an index past the end.
+  void read(std::size_t index, cv::Mat& grey);
 
  private:
   std::filesystem::path directory_;
   std::vector<Entry> entries_;
   bool numbered_by_file_name_ = false;
+  GreyImageFileReader images_;
 };
 
 }  // namespace gyrod::capture::image_sequence

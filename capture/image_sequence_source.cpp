@@ -10,9 +10,10 @@ namespace gyrod::capture {
 
 ImageSequenceSource::ImageSequenceSource(const std::filesystem::path& directory, LogSink log)
     : reader_(directory), log_(std::move(log)) {
-  if (!reader_.read(0, image_)) {
-    throw InputError((directory / reader_.entries().front().file).string() +
-                     " (the first frame in frames.csv) cannot be read as an image");
+  try {
+    reader_.read(0, image_);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (the first frame in " + (directory / "frames.csv").string() + ")");
   }
   format_ = packed_format(PixelFormat::grey, static_cast<std::uint32_t>(image_.cols),
                           static_cast<std::uint32_t>(image_.rows));
@@ -28,10 +29,13 @@ bool ImageSequenceSource::next(SourceFrame& frame) {
   const auto& entries = reader_.entries();
   while (next_ < entries.size()) {
     const std::size_t index = next_++;
-    if (index > 0 && !reader_.read(index, image_)) {
-      logf(log_, LogLevel::warning, "image sequence %s: cannot read %s; frame skipped", reader_.directory().c_str(),
-           entries[index].file.c_str());
-      continue;
+    if (index > 0) {
+      try {
+        reader_.read(index, image_);
+      } catch (const InputError& e) {
+        logf(log_, LogLevel::warning, "image sequence: %s; frame skipped", e.what());
+        continue;
+      }
     }
     if (static_cast<std::uint32_t>(image_.cols) != format_.width_px ||
         static_cast<std::uint32_t>(image_.rows) != format_.height_px) {

@@ -4,8 +4,6 @@
 #include <cstdio>
 #include <cstring>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "core/error.hpp"
 
 namespace gyrod::capture::image_sequence {
@@ -13,7 +11,7 @@ namespace gyrod::capture::image_sequence {
 namespace fs = std::filesystem;
 
 Writer::Writer(fs::path directory, ImageFormat format, int jpeg_quality)
-    : directory_(std::move(directory)), format_(format) {
+    : directory_(std::move(directory)), format_(format), jpeg_quality_(jpeg_quality) {
   std::error_code ec;
   fs::create_directories(directory_, ec);
   if (ec) {
@@ -26,19 +24,8 @@ Writer::Writer(fs::path directory, ImageFormat format, int jpeg_quality)
                      " already exists: choose an empty directory (an earlier recording is never "
                      "overwritten)");
   }
-  switch (format_) {
-    case ImageFormat::png:
-      encode_options_ = {cv::IMWRITE_PNG_COMPRESSION, 1};  // fast; PNG stays lossless at any level
-      break;
-    case ImageFormat::jpeg:
-      if (jpeg_quality < 1 || jpeg_quality > 100) {
-        throw InputError("JPEG quality must be 1..100, not " + std::to_string(jpeg_quality));
-      }
-      encode_options_ = {cv::IMWRITE_JPEG_QUALITY, jpeg_quality};
-      break;
-    case ImageFormat::pgm:
-      encode_options_ = {cv::IMWRITE_PXM_BINARY, 1};
-      break;
+  if (format_ == ImageFormat::jpeg && (jpeg_quality < 1 || jpeg_quality > 100)) {
+    throw InputError("JPEG quality must be 1..100, not " + std::to_string(jpeg_quality));
   }
   frames_csv_.open(csv, std::ios::out | std::ios::trunc);
   if (!frames_csv_) {
@@ -61,9 +48,7 @@ std::string Writer::write(const cv::Mat& grey, std::int64_t sequence, double t_s
   }
   const std::string name = file_name(sequence);
   const fs::path path = directory_ / name;
-  if (!cv::imwrite(path.string(), grey, encode_options_)) {
-    throw SystemError("cannot write frame " + path.string(), errno);
-  }
+  images_.write(path, grey, format_, jpeg_quality_);
   char row[96];
   std::snprintf(row, sizeof row, "%s,%.6f\n", name.c_str(), t_s);
   frames_csv_ << row;

@@ -11,6 +11,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "capture/grey_image_file.hpp"
 #include "capture/image_sequence_format.hpp"
 
 namespace gyrod::capture::image_sequence {
@@ -33,7 +34,8 @@ class Writer {
  private:
   std::filesystem::path directory_;
   ImageFormat format_;
-  std::vector<int> encode_options_;
+  int jpeg_quality_;
+  GreyImageFileWriter images_;
   std::ofstream frames_csv_;
   std::int64_t frames_written_ = 0;
 };

@@ -8,7 +8,7 @@
 namespace gyrod::capture {
 
 MjpegEncoder::MjpegEncoder(int quality, bool huffman_tables)
-    : jpeg_(make_jpeg_compressor()), quality_(quality), huffman_tables_(huffman_tables) {}
+    : jpeg_(codec::make_jpeg_compressor()), quality_(quality), huffman_tables_(huffman_tables) {}
 
 std::span<const std::uint8_t> MjpegEncoder::encode(const std::uint8_t* grey, int width, int stride, int height) {
   const int chroma_width = (width + 1) / 2;

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "capture/turbojpeg_handle.hpp"
+#include "codec/turbojpeg_handle.hpp"
 
 namespace gyrod::capture {
 
@@ -20,7 +20,7 @@ class MjpegEncoder {
   std::span<const std::uint8_t> encode(const std::uint8_t* grey, int width, int stride, int height);
 
  private:
-  TurboJpegHandle jpeg_;
+  codec::TurboJpegHandle jpeg_;
   int quality_;
   bool huffman_tables_;
   std::vector<std::uint8_t> chroma_;

@@ -5,7 +5,7 @@
 #include <arpa/inet.h>
 
 #include "capture/timestamp_source.hpp"
-#include "capture/turbojpeg_handle.hpp"
+#include "codec/turbojpeg_handle.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -45,7 +45,7 @@ V4l2CtlHdrSource::V4l2CtlHdrSource(const std::filesystem::path& path, const HdrF
   std::uint32_t width = hint.width_px;
   std::uint32_t height = hint.height_px;
   if (kind == PixelFormat::mjpeg) {
-    auto tj = make_jpeg_decompressor();
+    auto tj = codec::make_jpeg_decompressor();
     int w = 0;
     int h = 0;
     int subsampling = 0;

@@ -1,19 +1,22 @@
 #pragma once
-// A fake device's frames from any video file OpenCV's videoio reads, as GREY; frame i
-// is stamped i / fps (container timestamps differ between backends).
+// A fake device's frames from any video file OpenCV's videoio reads (through the
+// OpenCV media module, capture/media_module.hpp), as GREY; frame i is stamped i / fps
+// (container timestamps differ between backends).
 
 #include <filesystem>
+#include <memory>
 
 #include <opencv2/core/mat.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "capture/frame_source.hpp"
+#include "capture/media_module.hpp"
 
 namespace gyrod::capture {
 
 class VideoFileSource final : public FrameSource {
  public:
-  /// Throws InputError if OpenCV cannot open the file or decode its first frame.
+  /// Throws InputError if OpenCV cannot open the file or decode its first frame, or if
+  /// the media module is not installed.
   explicit VideoFileSource(const std::filesystem::path& path);
 
   [[nodiscard]] FrameFormat format() const override { return format_; }
@@ -23,11 +26,10 @@ class VideoFileSource final : public FrameSource {
 
  private:
   std::filesystem::path path_;
-  cv::VideoCapture video_;
+  std::unique_ptr<VideoReader> video_;
   FrameFormat format_;
   double fps_ = 25.0;
   std::int64_t index_ = 0;
-  cv::Mat image_;
   cv::Mat grey_;
   bool have_first_ = false;
 };

@@ -39,7 +39,7 @@ gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gyrod_daemon
   PUBLIC gyrod_config gyrod_core gyrod_capture gyrod_sim ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11 ext::opencv_imgcodecs)
+  PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11)
 
 # The daemon executable.
 add_executable(gyrod gyrod.cpp)

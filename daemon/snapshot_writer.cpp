@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
 #include "core/error.hpp"
@@ -17,20 +16,19 @@ SnapshotInfo SnapshotWriter::write(const capture::RawBuffer& raw, const std::str
                      std::string(capture::to_string(status)) + "); ask again");
   }
   const std::filesystem::path target(path);
-  // A hidden name in the same directory, with the extension imwrite chooses the format by.
+  // A hidden name in the same directory; link() below makes it appear whole or not at all.
   std::string hidden = target.stem().string();
   hidden.insert(hidden.begin(), '.');
   hidden += ".partial.pgm";
   const std::filesystem::path partial = target.parent_path() / hidden;
   std::error_code ignored;
   std::filesystem::remove(partial, ignored);
-  bool written = false;
   try {
-    written = cv::imwrite(partial.string(), grey_);
-  } catch (const cv::Exception& e) {
-    throw SystemError("snapshot: cannot write " + partial.string() + ": " + e.what(), EIO);
+    images_.write(partial, grey_, capture::image_sequence::ImageFormat::pgm);
+  } catch (const SystemError& e) {
+    std::filesystem::remove(partial, ignored);
+    throw SystemError(std::string("snapshot: ") + e.what(), e.error_number());
   }
-  if (!written) throw SystemError("snapshot: cannot write " + partial.string(), errno != 0 ? errno : EIO);
   // link() never replaces an existing file: snapshots are not overwritten.
   if (::link(partial.c_str(), target.c_str()) != 0) {
     const int e = errno;

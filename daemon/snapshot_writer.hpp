@@ -10,6 +10,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "capture/grey_decoder.hpp"
+#include "capture/grey_image_file.hpp"
 #include "capture/raw_buffer.hpp"
 
 namespace gyrod::daemon {
@@ -32,6 +33,7 @@ class SnapshotWriter {
   capture::GreyDecoder decoder_;
   cv::Mat scratch_;
   cv::Mat grey_;
+  capture::GreyImageFileWriter images_;
 };
 
 }  // namespace gyrod::daemon

@@ -1,4 +1,4 @@
-# gyrod_sim: the simulated gyro display, the project's own ground truth. -> core
+# gyrod_sim: the simulated gyro display, the project's own ground truth. -> core, codec
 add_library(gyrod_sim STATIC
   scene_params.cpp
   gaussian_table.cpp
@@ -8,5 +8,5 @@ add_library(gyrod_sim STATIC
 )
 gyrod_target_defaults(gyrod_sim)
 target_link_libraries(gyrod_sim
-  PUBLIC gyrod_core ext::opencv_core nlohmann_json::nlohmann_json
-  PRIVATE ext::opencv_imgproc ext::opencv_imgcodecs)
+  PUBLIC gyrod_core gyrod_codec ext::opencv_core nlohmann_json::nlohmann_json
+  PRIVATE ext::opencv_imgproc)

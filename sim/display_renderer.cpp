@@ -5,7 +5,6 @@
 #include <random>
 #include <string>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
@@ -273,9 +272,7 @@ void DisplayRenderer::render(const FrameExposure& exposure, cv::Mat& out) {
   }
 
   if (scene_.jpeg_quality > 0) {
-    const std::vector<int> options{cv::IMWRITE_JPEG_QUALITY, scene_.jpeg_quality};
-    cv::imencode(".jpg", out, jpeg_buffer_, options);
-    cv::imdecode(jpeg_buffer_, cv::IMREAD_GRAYSCALE, &out);
+    jpeg_.decode_grey(jpeg_.encode_grey(out, scene_.jpeg_quality), out);
   }
 }
 

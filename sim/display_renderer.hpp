@@ -12,6 +12,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "codec/jpeg_codec.hpp"
 #include "sim/scene_params.hpp"
 
 namespace gyrod::sim {
@@ -76,7 +77,7 @@ class DisplayRenderer {
   std::vector<float> noise_row_;
   std::vector<float> tick_row_;
   std::vector<float> value_row_;
-  std::vector<std::uint8_t> jpeg_buffer_;
+  codec::JpegCodec jpeg_;  // the camera's JPEG round trip (scene_.jpeg_quality)
 };
 
 }  // namespace gyrod::sim

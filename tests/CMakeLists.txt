@@ -30,6 +30,7 @@ set(GYROD_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(sim)
 add_subdirectory(core)
+add_subdirectory(codec)
 add_subdirectory(capture)
 add_subdirectory(config)
 add_subdirectory(daemon)

@@ -14,7 +14,7 @@
 #include "bench_support.hpp"
 #include "capture/grey_decoder.hpp"
 #include "capture/mjpeg_encoder.hpp"
-#include "capture/turbojpeg_handle.hpp"
+#include "codec/turbojpeg_handle.hpp"
 
 int main(int argc, char** argv) {
   using namespace gyrod::capture;
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
       }
     }
     // For comparison: the same frames decoded to BGR, as a generic decoder would.
-    auto tj = make_jpeg_decompressor();
+    auto tj = gyrod::codec::make_jpeg_decompressor();
     std::vector<std::uint8_t> bgr(640 * 480 * 3);
     std::vector<double> colour_ms;
     for (int i = 0; i < count / 4; ++i) {

@@ -6,8 +6,9 @@
 // the frames (on the fake device's thread, ~1 ms each): its memory is in the figure.
 // VmRSS and VmHWM from /proc/PID/status along the way, ru_maxrss from wait4 at the end;
 // VmRSS split into RssAnon (gyrod's own memory: heap, stacks, frame buffers, the fit's
-// samples) and RssFile (mapped files: nearly all the pages of the ~250 shared libraries
-// that OpenCV's imgcodecs and videoio pull in on Debian 12).
+// samples) and RssFile (mapped files: the pages of the ~30 shared libraries gyrod links;
+// OpenCV's imgcodecs and videoio, ~250 more, live in a module gyrod loads only for
+// video replays, capture/media_module.hpp).
 //   bench_daemon_long_run_rss [frames]   (default 180000; ~4 min on this machine)
 #include <atomic>
 #include <chrono>

@@ -18,7 +18,7 @@ gyrod_add_gtest(capture_parts_test
   LIBS gyrod_capture_test_support)
 
 gyrod_add_gtest(capture_recording_test
-  SOURCES recording_test.cpp image_sequence_replay_test.cpp tsan_suppressions.cpp
+  SOURCES recording_test.cpp image_sequence_replay_test.cpp grey_image_file_test.cpp tsan_suppressions.cpp
   LIBS gyrod_capture_test_support ext::opencv_imgcodecs ext::opencv_imgproc ext::opencv_videoio
   LABELS threads)
 

@@ -37,7 +37,8 @@ target_compile_definitions(daemon_e2e_test PRIVATE
   GYROD_SOURCE_DIR="${GYROD_SOURCE_DIR}")
 
 add_test(NAME daemon.systemd_units
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh $<TARGET_FILE:gyrod> ${GYROD_SOURCE_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh $<TARGET_FILE:gyrod> ${GYROD_SOURCE_DIR}
+          $<TARGET_FILE:gyrod_opencv_media>)
 set_tests_properties(daemon.systemd_units PROPERTIES LABELS "daemon" SKIP_RETURN_CODE 77)
 
 # The shipped gyrod on simulated recordings (the acceptance checks' call).

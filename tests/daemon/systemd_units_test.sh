@@ -8,6 +8,7 @@
 set -euo pipefail
 gyrod=$1
 source_dir=$2
+media_module=$3
 command -v systemd-analyze > /dev/null || { echo "systemd-analyze missing: skipped"; exit 77; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -19,8 +20,12 @@ unit=$source_dir/systemd/gyrod.service
 # The install step, staged: it puts the binary where ExecStart looks, and the unit as is.
 mkdir -p "$work/build/daemon"
 cp "$gyrod" "$work/build/daemon/gyrod"
+mkdir -p "$work/build/lib/gyrod"
+cp "$media_module" "$work/build/lib/gyrod/"
 DESTDIR=$work/root "$source_dir/scripts/install-systemd" "$work/build" > "$work/install.log"
 [ -x "$work/root/usr/local/bin/gyrod" ] || fail "install-systemd did not install /usr/local/bin/gyrod"
+cmp -s "$media_module" "$work/root/usr/local/lib/gyrod/gyrod-opencv-media.so" ||
+  fail "install-systemd did not install the media module where gyrod looks (/usr/local/lib/gyrod)"
 cmp -s "$unit" "$work/root/etc/systemd/system/gyrod.service" || fail "the installed unit differs from systemd/gyrod.service"
 [ -f "$work/root/etc/sysusers.d/gyrod.conf" ] || fail "no sysusers file installed"
 [ -f "$work/root/etc/udev/rules.d/60-gyrod-gpio.rules" ] || fail "no udev rule installed"

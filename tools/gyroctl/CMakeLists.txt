@@ -29,8 +29,7 @@ add_library(gyroctl_client STATIC
 )
 gyrod_target_defaults(gyroctl_client)
 target_link_libraries(gyroctl_client
-  PUBLIC gyrod_core gyrod_capture gyrod_daemon nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE ext::opencv_imgcodecs)
+  PUBLIC gyrod_core gyrod_capture gyrod_daemon nlohmann_json::nlohmann_json CLI11::CLI11)
 
 add_executable(gyroctl
   main.cpp

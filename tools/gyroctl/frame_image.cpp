@@ -3,9 +3,8 @@
 #include <filesystem>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "capture/grey_decoder.hpp"
+#include "capture/grey_image_file.hpp"
 #include "capture/image_sequence_reader.hpp"
 #include "capture/pixel_format.hpp"
 #include "capture/recording_reader.hpp"
@@ -18,12 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 
 LoadedFrame from_sequence(const std::string& path) {
-  const capture::image_sequence::Reader reader(path);
+  capture::image_sequence::Reader reader(path);
   if (reader.entries().empty()) throw InputError(path + ": the image sequence has no frames (frames.csv is empty)");
   LoadedFrame out;
-  if (!reader.read(0, out.grey)) {
-    throw InputError(path + ": cannot read its first frame " + reader.entries().front().file);
-  }
+  reader.read(0, out.grey);  // throws naming the file
   out.description = "first frame of image sequence " + path + " (" + reader.entries().front().file + ")";
   return out;
 }
@@ -69,17 +66,8 @@ LoadedFrame load_first_frame(const std::string& path) {
   if (!fs::exists(path, error)) throw InputError(path + ": no such file or directory");
   if (capture::recording::Reader::is_recording(path)) return from_recording(path);
   LoadedFrame out;
-  try {
-    out.grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    out.grey.release();
-  }
-  if (out.grey.empty()) {
-    throw InputError(path +
-                     ": not an image OpenCV reads (PNG, JPEG, PGM, ...), an image-sequence directory or a gyrod "
-                     "recording");
-  }
-  if (out.grey.depth() != CV_8U) out.grey.convertTo(out.grey, CV_8U);
+  capture::GreyImageFileReader images;
+  images.read(path, out.grey);  // throws naming the file and the formats read
   out.description = "image " + path;
   return out;
 }

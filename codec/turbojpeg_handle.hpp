@@ -5,7 +5,7 @@
 
 #include <turbojpeg.h>
 
-namespace gyrod::capture {
+namespace gyrod::codec {
 
 struct TurboJpegDeleter {
   void operator()(void* handle) const { tjDestroy(handle); }
@@ -16,4 +16,4 @@ using TurboJpegHandle = std::unique_ptr<void, TurboJpegDeleter>;
 [[nodiscard]] TurboJpegHandle make_jpeg_decompressor();
 [[nodiscard]] TurboJpegHandle make_jpeg_compressor();
 
-}  // namespace gyrod::capture
+}  // namespace gyrod::codec

@@ -1,10 +1,10 @@
-#include "capture/turbojpeg_handle.hpp"
+#include "codec/turbojpeg_handle.hpp"
 
 #include <string>
 
 #include "core/error.hpp"
 
-namespace gyrod::capture {
+namespace gyrod::codec {
 
 TurboJpegHandle make_jpeg_decompressor() {
   TurboJpegHandle h(tjInitDecompress());
@@ -18,4 +18,4 @@ TurboJpegHandle make_jpeg_compressor() {
   return h;
 }
 
-}  // namespace gyrod::capture
+}  // namespace gyrod::codec

@@ -1,0 +1,242 @@
+// codec/: PNG, JPEG and PGM/PPM decoded to the grey OpenCV's imread(IMREAD_GRAYSCALE)
+// gives for the same bytes (the reader gyrod used before), encoders round-tripping,
+// damaged files refused with a reason, Exif orientation applied.
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "codec/exif_orientation.hpp"
+#include "codec/image_kind.hpp"
+#include "codec/jpeg_codec.hpp"
+#include "codec/png_codec.hpp"
+#include "codec/pnm_codec.hpp"
+#include "core/error.hpp"
+
+namespace gyrod::codec {
+namespace {
+
+// A frame with structure at every scale: gradients, a dark line, noise.
+cv::Mat test_frame(int rows = 48, int cols = 64) {
+  cv::Mat grey(rows, cols, CV_8UC1);
+  cv::RNG rng(7);
+  for (int y = 0; y < rows; ++y) {
+    for (int x = 0; x < cols; ++x) {
+      const int v = 40 + 2 * x + y + (x == cols / 3 ? -35 : 0) + static_cast<int>(rng.uniform(-6, 7));
+      grey.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v);
+    }
+  }
+  return grey;
+}
+
+cv::Mat test_colour_frame() {
+  cv::Mat bgr(48, 64, CV_8UC3);
+  cv::RNG rng(11);
+  rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(bgr, bgr, cv::Size(5, 5), 1.5);
+  return bgr;
+}
+
+std::vector<std::uint8_t> encoded(const std::string& extension, const cv::Mat& image, std::vector<int> options = {}) {
+  std::vector<std::uint8_t> bytes;
+  EXPECT_TRUE(cv::imencode(extension, image, bytes, options));
+  return bytes;
+}
+
+double max_difference(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return 1e9;
+  return cv::norm(a, b, cv::NORM_INF);
+}
+
+TEST(ImageKind, IsToldByTheFirstBytes) {
+  const cv::Mat grey = test_frame();
+  EXPECT_EQ(image_kind(encoded(".png", grey)), ImageKind::png);
+  EXPECT_EQ(image_kind(encoded(".jpg", grey)), ImageKind::jpeg);
+  EXPECT_EQ(image_kind(encoded(".pgm", grey)), ImageKind::pnm);
+  EXPECT_EQ(image_kind(encoded(".bmp", grey)), ImageKind::other);
+  EXPECT_EQ(image_kind({}), ImageKind::other);
+}
+
+TEST(Png, GreyColourAndSixteenBitFilesDecodeAsOpenCvReadsThem) {
+  cv::Mat grey;
+  cv::Mat scratch;
+  const cv::Mat frame = test_frame();
+  decode_png_grey(encoded(".png", frame), grey, scratch);
+  EXPECT_EQ(max_difference(grey, frame), 0.0);  // lossless
+
+  const cv::Mat colour = test_colour_frame();
+  const auto colour_png = encoded(".png", colour);
+  decode_png_grey(colour_png, grey, scratch);
+  EXPECT_LE(max_difference(grey, cv::imdecode(colour_png, cv::IMREAD_GRAYSCALE)), 1.0);
+
+  cv::Mat wide;
+  frame.convertTo(wide, CV_16U, 257.0);  // 0..255 -> 0..65535
+  decode_png_grey(encoded(".png", wide), grey, scratch);
+  EXPECT_EQ(max_difference(grey, frame), 0.0);
+
+  cv::Mat bgra;
+  cv::cvtColor(colour, bgra, cv::COLOR_BGR2BGRA);  // opaque alpha: as if there were none
+  decode_png_grey(encoded(".png", bgra), grey, scratch);
+  EXPECT_LE(max_difference(grey, cv::imdecode(colour_png, cv::IMREAD_GRAYSCALE)), 1.0);
+}
+
+TEST(Png, EncodingRoundTripsAndDamageIsRefusedWithAReason) {
+  const cv::Mat frame = test_frame(480, 640);
+  std::vector<std::uint8_t> png;
+  encode_png_grey(frame, png);
+  EXPECT_EQ(max_difference(cv::imdecode(png, cv::IMREAD_UNCHANGED), frame), 0.0);  // OpenCV reads ours
+  cv::Mat grey;
+  cv::Mat scratch;
+  png.resize(png.size() / 2);
+  try {
+    decode_png_grey(png, grey, scratch);
+    ADD_FAILURE() << "half a PNG decoded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("PNG"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(encode_png_grey(test_colour_frame(), png), InputError);
+}
+
+TEST(Jpeg, GreyAndColourFilesDecodeToTheLumaOpenCvReads) {
+  JpegCodec codec;
+  cv::Mat grey;
+  for (const cv::Mat& image : {test_frame(), test_colour_frame()}) {
+    const auto jpeg = encoded(".jpg", image, {cv::IMWRITE_JPEG_QUALITY, 90});
+    codec.decode_grey(jpeg, grey);
+    EXPECT_LE(max_difference(grey, cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE)), 1.0) << image.channels();
+  }
+}
+
+TEST(Jpeg, EncodingMatchesOpenCvsEncoderAtTheSameQuality) {
+  JpegCodec codec;
+  const cv::Mat frame = test_frame(480, 640);
+  for (const int quality : {50, 95}) {
+    const auto ours = codec.encode_grey(frame, quality);
+    const std::vector<std::uint8_t> copy(ours.begin(), ours.end());
+    const cv::Mat reference =
+        cv::imdecode(encoded(".jpg", frame, {cv::IMWRITE_JPEG_QUALITY, quality}), cv::IMREAD_GRAYSCALE);
+    cv::Mat decoded;
+    codec.decode_grey(copy, decoded);
+    // The same quantisation tables and DCT: the same pixels, up to the DCT's rounding.
+    EXPECT_LE(max_difference(decoded, reference), 1.0) << quality;
+    EXPECT_GT(cv::norm(decoded, frame, cv::NORM_INF), 0.0) << "JPEG is lossy: the round trip must change pixels";
+  }
+  EXPECT_THROW((void)codec.encode_grey(frame, 0), InputError);
+  EXPECT_THROW((void)codec.encode_grey(frame, 101), InputError);
+}
+
+TEST(Jpeg, ATruncatedFileIsRefusedNotHalfDecoded) {
+  JpegCodec codec;
+  auto jpeg = encoded(".jpg", test_frame(480, 640));
+  jpeg.resize(jpeg.size() * 2 / 3);
+  cv::Mat grey;
+  EXPECT_THROW(codec.decode_grey(jpeg, grey), InputError);
+  EXPECT_THROW(codec.decode_grey(std::vector<std::uint8_t>{0xFF, 0xD8, 0xFF}, grey), InputError);
+}
+
+// An APP1 Exif segment (little-endian TIFF, one IFD entry: Orientation) inserted after SOI.
+std::vector<std::uint8_t> with_orientation(const std::vector<std::uint8_t>& jpeg, std::uint16_t orientation) {
+  const std::vector<std::uint8_t> tiff{'I',
+                                       'I',
+                                       42,
+                                       0,
+                                       8,
+                                       0,
+                                       0,
+                                       0,  // header, IFD0 at 8
+                                       1,
+                                       0,  // one entry
+                                       0x12,
+                                       0x01,
+                                       3,
+                                       0,
+                                       1,
+                                       0,
+                                       0,
+                                       0,  // Orientation SHORT x1
+                                       static_cast<std::uint8_t>(orientation),
+                                       0,
+                                       0,
+                                       0,  // value
+                                       0,
+                                       0,
+                                       0,
+                                       0};  // no next IFD
+  std::vector<std::uint8_t> app1{0xFF, 0xE1, 0, 0, 'E', 'x', 'i', 'f', 0, 0};
+  app1.insert(app1.end(), tiff.begin(), tiff.end());
+  const std::size_t length = app1.size() - 2;
+  app1[2] = static_cast<std::uint8_t>(length >> 8U);
+  app1[3] = static_cast<std::uint8_t>(length & 0xFFU);
+  std::vector<std::uint8_t> out(jpeg.size() + app1.size());  // SOI, APP1, the rest
+  std::memcpy(out.data(), jpeg.data(), 2);
+  std::memcpy(out.data() + 2, app1.data(), app1.size());
+  std::memcpy(out.data() + 2 + app1.size(), jpeg.data() + 2, jpeg.size() - 2);
+  return out;
+}
+
+TEST(Jpeg, ExifOrientationTurnsThePhotoUprightAsOpenCvDoes) {
+  JpegCodec codec;
+  const auto plain = encoded(".jpg", test_frame(48, 64), {cv::IMWRITE_JPEG_QUALITY, 95});
+  EXPECT_EQ(exif_orientation(plain), 1);
+  for (std::uint16_t orientation = 1; orientation <= 8; ++orientation) {
+    const auto jpeg = with_orientation(plain, orientation);
+    ASSERT_EQ(exif_orientation(jpeg), orientation);
+    cv::Mat grey;
+    codec.decode_grey(jpeg, grey);
+    EXPECT_EQ(grey.rows, orientation >= 5 ? 64 : 48) << orientation;
+    EXPECT_LE(max_difference(grey, cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE)), 1.0) << orientation;
+  }
+}
+
+TEST(Pnm, BinaryAsciiWideAndColourMapsDecodeAsOpenCvReadsThem) {
+  cv::Mat grey;
+  cv::Mat scratch;
+  const cv::Mat frame = test_frame();
+  decode_pnm_grey(encoded(".pgm", frame), grey, scratch);
+  EXPECT_EQ(max_difference(grey, frame), 0.0);
+  const auto ascii = encoded(".pgm", frame, {cv::IMWRITE_PXM_BINARY, 0});
+  ASSERT_EQ(ascii[1], '2');
+  decode_pnm_grey(ascii, grey, scratch);
+  EXPECT_EQ(max_difference(grey, frame), 0.0);
+  cv::Mat wide;
+  frame.convertTo(wide, CV_16U, 257.0);
+  decode_pnm_grey(encoded(".pgm", wide), grey, scratch);
+  EXPECT_EQ(max_difference(grey, frame), 0.0);
+  const auto ppm = encoded(".ppm", test_colour_frame());
+  decode_pnm_grey(ppm, grey, scratch);
+  EXPECT_LE(max_difference(grey, cv::imdecode(ppm, cv::IMREAD_GRAYSCALE)), 1.0);
+
+  const std::string commented = "P2\n# made by hand\n3 1 # width height\n10\n0 5 10\n";
+  decode_pnm_grey({reinterpret_cast<const std::uint8_t*>(commented.data()), commented.size()}, grey, scratch);
+  ASSERT_EQ(grey.cols, 3);
+  EXPECT_EQ(grey.at<std::uint8_t>(0, 1), 128);  // 5 of 10, scaled to 255 and rounded
+  EXPECT_EQ(grey.at<std::uint8_t>(0, 2), 255);
+}
+
+TEST(Pnm, DamagedHeadersAndRastersAreRefusedNamingTheProblem) {
+  cv::Mat grey;
+  cv::Mat scratch;
+  const auto expect_refused = [&](const std::string& text, const std::string& says) {
+    try {
+      decode_pnm_grey({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}, grey, scratch);
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  expect_refused("P5\n4 4\n255\nabc", "truncated");
+  expect_refused("P5\nfour 4\n255\n", "width");
+  expect_refused("P5\n4 4\n0\n", "maxval");
+  expect_refused("P5\n0 4\n255\n", "size");
+  expect_refused("P2\n2 1\n10\n3 11\n", "above maxval");
+  std::vector<std::uint8_t> pgm;
+  encode_pgm(test_frame(), pgm);
+  EXPECT_EQ(max_difference(cv::imdecode(pgm, cv::IMREAD_UNCHANGED), test_frame()), 0.0);
+}
+
+}  // namespace
+}  // namespace gyrod::codec
