@@ -47,6 +47,11 @@ verify() {
 sed "s|^ExecStart=/usr/local/bin/gyrod |ExecStart=$work/root/usr/local/bin/gyrod |" "$unit" > "$work/gyrod.service"
 verify "$work/gyrod.service" || fail "systemd-analyze verify found problems in gyrod.service"
 
+# The optional real-time drop-in, applied on top of the unit, verifies as well.
+cat "$work/gyrod.service" "$source_dir/systemd/gyrod-realtime.conf" > "$work/gyrod-realtime.service"
+verify "$work/gyrod-realtime.service" || fail "systemd-analyze verify found problems with systemd/gyrod-realtime.conf"
+grep -q "^CPUSchedulingPolicy=fifo" "$source_dir/systemd/gyrod-realtime.conf" || fail "the drop-in sets no real-time policy"
+
 # The check can fail: a misspelt key and a missing binary are both caught.
 sed 's/^ProtectHome=yes/ProtectHom=yes/' "$work/gyrod.service" > "$work/typo.service"
 if verify "$work/typo.service" > /dev/null; then fail "verify missed a misspelt key"; fi
