@@ -11,8 +11,9 @@ function(gyrod_add_gtest name)
   if("threads" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY GYROD_THREADED_TESTS ${name})
   endif()
-  # One ctest test per binary, not per test case: every process start loads OpenCV's
-  # ~250 shared libraries (~0.3 s), which per test case would dominate the suite.
+  # One ctest test per binary, not per test case: the binaries that write reference
+  # images and videos load OpenCV's imgcodecs/videoio, ~250 shared libraries (~0.3 s a
+  # start), which per test case would dominate the suite.
   # A failing binary prints GoogleTest's per-case report (--output-on-failure).
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
