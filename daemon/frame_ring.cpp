@@ -28,6 +28,7 @@ struct StoredHeader {
   std::int64_t sequence = 0;
   std::int64_t timestamp_us = 0;
   std::uint64_t payload_bytes = 0;
+  capture::TimestampSource timestamp_source = capture::TimestampSource::unknown;
 };
 static_assert(std::is_trivially_copyable_v<StoredHeader>);
 
@@ -81,6 +82,7 @@ bool FrameRing::try_push(const Tag& tag, const capture::RawBuffer& raw) {
   h.sequence = raw.sequence;
   h.timestamp_us = raw.timestamp_us;
   h.payload_bytes = payload;
+  h.timestamp_source = raw.timestamp_source;
   std::byte* at = memory_ + (head + skip) % capacity_;
   std::memcpy(at, &h, sizeof h);
   if (payload > 0) std::memcpy(at + kHeaderBytes, raw.bytes.data(), payload);
@@ -112,6 +114,7 @@ bool FrameRing::peek(Entry& out) {
   out.raw.driver_timestamp_usec = h.driver_timestamp_usec;
   out.raw.sequence = h.sequence;
   out.raw.timestamp_us = h.timestamp_us;
+  out.raw.timestamp_source = h.timestamp_source;
   peeked_bytes_ = skip + h.entry_bytes;
   return true;
 }

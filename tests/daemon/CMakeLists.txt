@@ -18,6 +18,12 @@ gyrod_add_gtest(daemon_journal_test
   LIBS gyrod_daemon
   LABELS threads)
 
+# The recorder's ring and the recorder itself (RECORD, SNAPSHOT), in-process.
+gyrod_add_gtest(daemon_recorder_test
+  SOURCES frame_ring_test.cpp frame_recorder_test.cpp
+  LIBS gyrod_daemon
+  LABELS threads)
+
 # TEST ONLY: gyrod with the test fake pipeline, for the end-to-end tests and benches.
 add_library(gyrod_test_fake_pipeline STATIC test_fake_pipeline.cpp)
 gyrod_target_defaults(gyrod_test_fake_pipeline)
