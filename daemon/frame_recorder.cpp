@@ -210,6 +210,11 @@ void FrameRecorder::Writer::start(const Control& c) {
   first_us_.reset();
   unsynced_ = false;
   last_sync_ = last_space_check_ = Clock::now();
+  // The ring's pages are resident before the first frame comes (~50-100 ms here, on this
+  // thread): the processing thread's copies then cost a memcpy, not 75 page faults each
+  // (which lost frames behind processing at 20x pacing). The producer pushes nothing
+  // into the ring until it hears `opened`, except a snapshot it was told to take.
+  if (snapshots_.empty()) (void)owner_.ring_.prefault();
   ring_dirty_ = true;
   log::info("recording to %s", path_.c_str());
   Outcome opened = outcome(Outcome::Kind::opened, c.job);

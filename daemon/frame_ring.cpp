@@ -128,6 +128,14 @@ void FrameRing::discard() {
   ::madvise(memory_, capacity_, MADV_DONTNEED);
 }
 
+bool FrameRing::prefault() {
+  (void)::madvise(memory_, capacity_, MADV_POPULATE_WRITE);  // EINVAL before Linux 5.14: the writes below do it
+  if (!empty()) return false;
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  for (std::size_t at = 0; at < capacity_; at += page) memory_[at] = std::byte{0};
+  return true;
+}
+
 bool FrameRing::empty() const {
   return head_.load(std::memory_order_acquire) == tail_.load(std::memory_order_acquire);
 }

@@ -8,7 +8,10 @@
 //
 // The memory is one anonymous mapping made once, by the consumer; discard() gives its
 // pages back to the kernel (MADV_DONTNEED) while the producer is known to be idle, so
-// an idle recorder costs no resident memory.
+// an idle recorder costs no resident memory, and prefault() makes them resident again
+// before the producer needs them: a copy into pages not yet resident pays the page
+// faults and zero-fill on the producer's thread (measured on a loaded 2-core VM: ~0.5-2 ms
+// instead of ~20-60 us per 300 kB frame; bench/daemon/record_bench.cpp).
 //
 // Why not moodycamel's queue of frame-sized slots: frames vary (MJPEG 30 kB, GREY
 // 300 kB, YUYV 600 kB); a byte ring holds ten times more MJPEG frames in the same
@@ -51,6 +54,13 @@ class FrameRing {
 
   /// Consumer, while the producer pushes nothing: returns the pages to the kernel.
   void discard();
+  /// Consumer, while the producer pushes nothing until the consumer tells it to (after
+  /// this returns): makes every page resident now, so the producer's copies take no page
+  /// faults. MADV_POPULATE_WRITE maps the pages; if the ring is empty each page is also
+  /// written once, because under a hypervisor that backs guest memory lazily (this
+  /// machine) only a write makes the host fault it in. False if the ring was not empty
+  /// (its entries are untouched; pages are only mapped, where the kernel can, >= 5.14).
+  bool prefault();
 
   [[nodiscard]] bool empty() const;
   [[nodiscard]] std::size_t capacity_bytes() const { return capacity_; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 namespace gyrod::daemon {
@@ -297,6 +298,43 @@ TEST(FrameRing, DiscardWhenEmptyKeepsTheRingUsable) {
     for (std::int64_t s = first; s < seq; ++s) pop_expecting(ring, s, 1777);
     EXPECT_TRUE(ring.empty());
   }
+}
+
+// The recorder prefaults the ring before a recording so that the processing thread's
+// copies take no page faults (mincore says which pages are resident).
+TEST(FrameRing, PrefaultMakesEveryPageResidentAndKeepsTheEntries) {
+  FrameRing ring(256 * 1024);
+  const Layout layout = layout_of_fresh(ring);
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t pages = ring.capacity_bytes() / page;
+  const auto resident = [&] {
+    std::vector<unsigned char> in_core(pages);
+    EXPECT_EQ(::mincore(const_cast<std::uint8_t*>(layout.base), ring.capacity_bytes(), in_core.data()), 0);
+    std::size_t n = 0;
+    for (const unsigned char c : in_core) n += c & 1U;
+    return n;
+  };
+  ring.discard();
+  EXPECT_LT(resident(), pages / 2);
+  // Not empty: nothing is written, the entries stay as they were.
+  const TestFrame a(1, 5000);
+  const TestFrame b(2, 70000);
+  ASSERT_TRUE(ring.try_push(tag_of(1), a.raw));
+  ASSERT_TRUE(ring.try_push(tag_of(2), b.raw));
+  EXPECT_FALSE(ring.prefault());
+  pop_expecting(ring, 1, 5000);
+  pop_expecting(ring, 2, 70000);
+  // Empty: every page resident, and the ring as usable as before.
+  ring.discard();
+  EXPECT_LT(resident(), pages / 2);
+  EXPECT_TRUE(ring.prefault());
+  EXPECT_EQ(resident(), pages);
+  for (std::int64_t seq = 3; seq < 9; ++seq) {
+    const TestFrame f(seq, 30000);
+    ASSERT_TRUE(ring.try_push(tag_of(seq), f.raw));
+  }
+  for (std::int64_t seq = 3; seq < 9; ++seq) pop_expecting(ring, seq, 30000);
+  EXPECT_TRUE(ring.empty());
 }
 
 // One producer, one consumer, as the recorder uses the ring. The producer drops what
