@@ -8,10 +8,14 @@
 // Threads. The processing thread is the producer: as the pipeline's FrameTap it copies
 // each frame into a preallocated FrameRing (no allocation, no lock, never a wait); when
 // the disk is slower than the camera the ring fills and frames are refused and counted
-// (`dropped`), the pipeline does not notice. The recorder's own thread creates the
-// files, writes straight from the ring, syncs at most every second, stops a recording
-// before the disk is full, decodes and writes snapshots, and reports back through a
-// lock-free queue that the processing thread polls (next_event()) once per step.
+// (`dropped`), the pipeline does not notice. The ring's pages are given back while the
+// recorder is idle and made resident again (FrameRing::prefault) on the recorder's
+// thread before a recording is reported started: a cold page costs the copying
+// processing thread a fault, ~75 per GREY frame, enough to make it drop frames. That
+// costs each recording ~0.1-0.2 s of start-up and its full ring_bytes from the start.
+// The recorder's own thread creates the files, writes straight from the ring, syncs at most every second, stops a
+// recording before the disk is full, decodes and writes snapshots, and reports back through a lock-free queue that the
+// processing thread polls (next_event()) once per step.
 //
 // Every recording ends with the producer's stop (a limit, a request, the end of a
 // measurement it started, a writer failure), so the writer never frees the ring's
