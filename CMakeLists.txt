@@ -34,6 +34,10 @@ add_subdirectory(config)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 
+# Support for the tests and the benches (the counting allocator).
+if(GYROD_BUILD_TESTS OR GYROD_BUILD_BENCH)
+  add_subdirectory(tests/support)
+endif()
 if(GYROD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

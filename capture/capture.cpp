@@ -9,6 +9,7 @@
 
 #include "capture/monotonic_clock.hpp"
 #include "capture/payload_check.hpp"
+#include "capture/thread_name.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -96,7 +97,10 @@ Capture::Capture(std::unique_ptr<DeviceIo> io, CaptureSettings settings)
   validate(settings_.camera);
   info_.source = settings_.source;
   info_.backend = io_.describe();
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    name_this_thread("gyrod-capture", settings_.log);
+    run();
+  });
 }
 
 Capture::~Capture() {

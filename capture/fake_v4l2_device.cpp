@@ -14,6 +14,7 @@
 
 #include "capture/fixed_string.hpp"
 #include "capture/monotonic_clock.hpp"
+#include "capture/thread_name.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -66,7 +67,10 @@ FakeV4l2Device::FakeV4l2Device(std::unique_ptr<FrameSource> source, FakeDeviceCo
   format_ = default_format();
   fault_done_.assign(config_.faults.size(), false);
   if (config_.pacing.mode == Pacing::Mode::timestamps) pacing_log_.reserve(kPacingLogSize);
-  driver_ = std::thread([this] { driver_loop(); });
+  driver_ = std::thread([this] {
+    name_this_thread("gyrod-fake-v4l2", log_);  // the sim and replay sources' camera
+    driver_loop();
+  });
 }
 
 FakeV4l2Device::~FakeV4l2Device() {

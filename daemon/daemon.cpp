@@ -13,6 +13,7 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include "capture/thread_name.hpp"
 #include "core/error.hpp"
 #include "daemon/frame_recorder.hpp"
 #include "daemon/journal.hpp"
@@ -145,6 +146,7 @@ int Daemon::run_threads(int signal_fd) {
   std::thread socket_thread;
   if (server) {
     socket_thread = std::thread([&] {
+      capture::name_this_thread("gyrod-socket", log::write_capture);
       try {
         server->run();
       } catch (const std::exception& e) {
@@ -154,6 +156,7 @@ int Daemon::run_threads(int signal_fd) {
     });
   }
   std::thread processing([&] {
+    capture::name_this_thread("gyrod-process", log::write_capture);
     try {
       loop.run();
     } catch (...) {

@@ -12,6 +12,7 @@
 #include <sys/statvfs.h>
 
 #include "capture/recording_writer.hpp"
+#include "capture/thread_name.hpp"
 #include "core/error.hpp"
 #include "daemon/log.hpp"
 #include "daemon/snapshot_writer.hpp"
@@ -341,7 +342,10 @@ FrameRecorder::FrameRecorder(RecorderSettings settings)
   if (!frames_wake_) throw SystemError("eventfd for the recorder", errno);
   pending_.reserve(8);
   writer_ = std::make_unique<Writer>(*this);
-  thread_ = std::thread([this] { writer_->run(); });
+  thread_ = std::thread([this] {
+    capture::name_this_thread("gyrod-recorder", log::write_capture);
+    writer_->run();
+  });
 }
 
 FrameRecorder::~FrameRecorder() {

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "capture/thread_name.hpp"
 #include "core/error.hpp"
 #include "daemon/journal_format.hpp"
 #include "daemon/log.hpp"
@@ -56,7 +57,10 @@ Journal::Journal(const std::string& state_directory, std::chrono::duration<doubl
       last_sync_(std::chrono::steady_clock::now()) {
   make_directory(state_directory);
   make_directory(directory_);
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    capture::name_this_thread("gyrod-journal", log::write_capture);
+    run();
+  });
 }
 
 Journal::~Journal() {

@@ -48,6 +48,25 @@ void set_threshold(Level level) {
   threshold = static_cast<int>(level);
 }
 
+void write_capture(capture::LogLevel level, std::string_view message) {
+  const Level to = [level] {
+    switch (level) {
+      case capture::LogLevel::debug:
+        return Level::debug;
+      case capture::LogLevel::info:
+        return Level::info;
+      case capture::LogLevel::notice:
+        return Level::notice;
+      case capture::LogLevel::warning:
+        return Level::warning;
+      case capture::LogLevel::error:
+        break;
+    }
+    return Level::error;
+  }();
+  write(to, "%.*s", static_cast<int>(message.size()), message.data());
+}
+
 void vwrite(Level level, const char* format, va_list args) {
   if (static_cast<int>(level) > threshold.load(std::memory_order_relaxed)) return;
   constexpr std::size_t kMaxLine = 1024;

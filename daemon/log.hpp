@@ -5,6 +5,9 @@
 // Thread-safe: each line is one write(2) of at most kMaxLine bytes. No allocation.
 
 #include <cstdarg>
+#include <string_view>
+
+#include "capture/log.hpp"
 
 namespace gyrod::daemon::log {
 
@@ -17,6 +20,8 @@ void set_threshold(Level level);
 
 [[gnu::format(printf, 2, 3)]] void write(Level level, const char* format, ...);
 void vwrite(Level level, const char* format, va_list args);
+/// A capture::LogSink: the capture code's (and the thread names') messages, at their level.
+void write_capture(capture::LogLevel level, std::string_view message);
 
 #define GYROD_LOG_FN(name, level)                                           \
   [[gnu::format(printf, 1, 2)]] inline void name(const char* format, ...) { \

@@ -9,22 +9,6 @@ namespace gyrod::daemon {
 
 namespace {
 
-log::Level to_log_level(capture::LogLevel level) {
-  switch (level) {
-    case capture::LogLevel::debug:
-      return log::Level::debug;
-    case capture::LogLevel::info:
-      return log::Level::info;
-    case capture::LogLevel::notice:
-      return log::Level::notice;
-    case capture::LogLevel::warning:
-      return log::Level::warning;
-    case capture::LogLevel::error:
-      break;
-  }
-  return log::Level::error;
-}
-
 FitState to_fit_state(core::fit::FitState state) {
   switch (state) {
     case core::fit::FitState::estimating:
@@ -80,9 +64,7 @@ MeasurementPipeline::MeasurementPipeline(const config::Config& config)
       source_(capture_source(config)),
       options_(capture_options(config)),
       readout_(readout_config(config)) {
-  options_.log = [](capture::LogLevel level, std::string_view message) {
-    log::write(to_log_level(level), "%.*s", static_cast<int>(message.size()), message.data());
-  };
+  options_.log = log::write_capture;
   // The capture logs its own transitions; the daemon only needs the state for STATUS.
   options_.on_state = [this](capture::CaptureState state, std::string_view) {
     capture_state_.store(state, std::memory_order_relaxed);

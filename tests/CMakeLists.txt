@@ -28,6 +28,12 @@ endfunction()
 set(GYROD_TOOLS_DIR ${PROJECT_BINARY_DIR}/tools)
 set(GYROD_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 
+# The support shared with the benches (tests/support, added by the top level).
+gyrod_add_gtest(support_counting_allocator_test
+  SOURCES support/counting_allocator_test.cpp
+  LIBS gyrod_counting_allocator
+  LABELS threads)
+
 add_subdirectory(sim)
 add_subdirectory(core)
 add_subdirectory(capture)

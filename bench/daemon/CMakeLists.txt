@@ -1,7 +1,8 @@
 # Benchmarks for the daemon (issue 7): publish cost, fan-out, latency, allocations.
-add_executable(bench_daemon_publish publish_bench.cpp counting_allocator.cpp)
+# The counting allocator (tests/support) replaces its operator new: allocations per op.
+add_executable(bench_daemon_publish publish_bench.cpp)
 gyrod_target_defaults(bench_daemon_publish)
-target_link_libraries(bench_daemon_publish PRIVATE gyrod_daemon benchmark::benchmark)
+target_link_libraries(bench_daemon_publish PRIVATE gyrod_daemon gyrod_counting_allocator benchmark::benchmark)
 
 # End to end (issue 7's targets): the shipped gyrod as a child process, or the daemon's
 # classes in-process, on native recordings of simulated measurements.

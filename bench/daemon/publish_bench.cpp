@@ -25,13 +25,13 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "bench/daemon/counting_allocator.hpp"
 #include "capture/unique_fd.hpp"
 #include "daemon/handoff.hpp"
 #include "daemon/log.hpp"
 #include "daemon/publisher.hpp"
 #include "daemon/record_serializer.hpp"
 #include "daemon/socket_server.hpp"
+#include "tests/support/counting_allocator.hpp"
 
 namespace {
 
@@ -60,14 +60,14 @@ FrameRecord typical_frame(std::int64_t seq) {
 void BM_SerializeFrame(benchmark::State& state) {
   JsonWriter w;
   std::int64_t seq = 0;
-  const std::uint64_t before = gyrod::bench::allocation_count();
+  const std::uint64_t before = gyrod::testing::allocation_count();
   for (auto _ : state) {
     w.clear();
     write_frame(w, typical_frame(seq++));
     benchmark::DoNotOptimize(w.view().data());
   }
   state.counters["allocs/frame"] =
-      static_cast<double>(gyrod::bench::allocation_count() - before) / static_cast<double>(state.iterations());
+      static_cast<double>(gyrod::testing::allocation_count() - before) / static_cast<double>(state.iterations());
   state.counters["bytes/frame"] = static_cast<double>(w.size());
 }
 BENCHMARK(BM_SerializeFrame);
@@ -87,14 +87,14 @@ void BM_HandoffPush(benchmark::State& state) {
   SocketPublisher publisher(events);
   std::int64_t seq = 0;
   const FrameRecord frame = typical_frame(0);
-  const std::uint64_t before = gyrod::bench::allocation_count();
+  const std::uint64_t before = gyrod::testing::allocation_count();
   for (auto _ : state) {
     FrameRecord f = frame;
     f.seq = seq++;
     publisher.frame(f);
   }
   state.counters["allocs/frame"] =
-      static_cast<double>(gyrod::bench::allocation_count() - before) / static_cast<double>(state.iterations());
+      static_cast<double>(gyrod::testing::allocation_count() - before) / static_cast<double>(state.iterations());
   state.counters["refused"] = static_cast<double>(events.refused());
   done = true;
   consumer.join();
@@ -106,10 +106,10 @@ void BM_StreamPublisher(benchmark::State& state) {
   gyrod::capture::UniqueFd null(::open("/dev/null", O_WRONLY | O_CLOEXEC));
   StreamPublisher publisher(null.get());
   std::int64_t seq = 0;
-  const std::uint64_t before = gyrod::bench::allocation_count();
+  const std::uint64_t before = gyrod::testing::allocation_count();
   for (auto _ : state) publisher.frame(typical_frame(seq++));
   state.counters["allocs/frame"] =
-      static_cast<double>(gyrod::bench::allocation_count() - before) / static_cast<double>(state.iterations());
+      static_cast<double>(gyrod::testing::allocation_count() - before) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_StreamPublisher);
 
@@ -209,7 +209,7 @@ FanOutResult fan_out(int clients, double fps, std::int64_t frames) {
 
   std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the reader thread is up
   const double cpu_before = thread_cpu_s(server_thread);
-  const std::uint64_t allocs_before = gyrod::bench::allocation_count();
+  const std::uint64_t allocs_before = gyrod::testing::allocation_count();
   const auto t0 = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
   for (std::int64_t i = 0; i < frames; ++i) {
@@ -218,7 +218,7 @@ FanOutResult fan_out(int clients, double fps, std::int64_t frames) {
     (void)events.try_push(FrameEvent{typical_frame(i)});
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const std::uint64_t allocs_after = gyrod::bench::allocation_count();
+  const std::uint64_t allocs_after = gyrod::testing::allocation_count();
   const double cpu_after = thread_cpu_s(server_thread);
   done = true;
   reader.join();

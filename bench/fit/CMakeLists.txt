@@ -3,6 +3,7 @@ add_executable(bench_fit_monte_carlo fit_monte_carlo_bench.cpp)
 gyrod_target_defaults(bench_fit_monte_carlo)
 target_link_libraries(bench_fit_monte_carlo PRIVATE gyrod_core Threads::Threads)
 
+# The counting allocator (tests/support) replaces its operator new: allocations per frame.
 add_executable(bench_fit_speed fit_speed_bench.cpp)
 gyrod_target_defaults(bench_fit_speed)
-target_link_libraries(bench_fit_speed PRIVATE gyrod_core)
+target_link_libraries(bench_fit_speed PRIVATE gyrod_core gyrod_counting_allocator)

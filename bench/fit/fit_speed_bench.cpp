@@ -4,11 +4,9 @@
 //   taskset -c 1 build/release/bench/fit/bench_fit_speed [--hours 2] [--kind gyro]
 // Targets: median <= 20 us, p99 <= 0.5 ms at 180,000 samples; <= 32 bytes per sample.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -16,24 +14,7 @@
 
 #include "core/fit/incremental_fitter.hpp"
 #include "core/fit/synthetic_series.hpp"
-
-// Counting allocator: every operator new in this process is counted, so the benchmark
-// can say how many allocations the frames made after warm-up.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;  // NOLINT(cppcoreguidelines-no-malloc)
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}  // NOLINT(cppcoreguidelines-no-malloc)
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}  // NOLINT(cppcoreguidelines-no-malloc)
+#include "tests/support/counting_allocator.hpp"
 
 namespace {
 
@@ -68,13 +49,13 @@ void run(MeasurementKind kind, double hours) {
   std::vector<double> cpu(s.t_s.size());
   std::vector<long> allocs(s.t_s.size());
   for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-    const long a0 = g_allocations.load(std::memory_order_relaxed);
+    const std::uint64_t a0 = gyrod::testing::allocation_count();
     const double c0 = thread_cpu_us();
     const auto t0 = Clock::now();
     f.add_sample(s.t_s[i], s.u_incr[i]);
     us[i] = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     cpu[i] = thread_cpu_us() - c0;
-    allocs[i] = g_allocations.load(std::memory_order_relaxed) - a0;
+    allocs[i] = static_cast<long>(gyrod::testing::allocation_count() - a0);
   }
   const std::size_t n = us.size();
   const std::size_t tail = std::min<std::size_t>(n, 10000);

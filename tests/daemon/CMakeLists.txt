@@ -4,9 +4,11 @@ gyrod_add_gtest(daemon_unit_test
           output_buffer_test.cpp led_test.cpp watchdog_gate_test.cpp
   LIBS gyrod_daemon)
 
-add_library(gyrod_daemon_test_support STATIC test_client.cpp)
+# What the daemon's tests share: a socket client, a child process, reading gyrod's
+# output, simulated replays.
+add_library(gyrod_daemon_test_support STATIC test_client.cpp child_process.cpp output_text.cpp simulated_replay.cpp)
 gyrod_target_defaults(gyrod_daemon_test_support)
-target_link_libraries(gyrod_daemon_test_support PUBLIC gyrod_daemon)
+target_link_libraries(gyrod_daemon_test_support PUBLIC gyrod_daemon gyrod_capture gyrod_sim GTest::gtest)
 
 gyrod_add_gtest(daemon_socket_test
   SOURCES socket_server_test.cpp socket_listener_test.cpp
@@ -15,7 +17,7 @@ gyrod_add_gtest(daemon_socket_test
 
 gyrod_add_gtest(daemon_journal_test
   SOURCES journal_test.cpp
-  LIBS gyrod_daemon
+  LIBS gyrod_daemon gyrod_daemon_test_support
   LABELS threads)
 
 # TEST ONLY: gyrod with the test fake pipeline, for the end-to-end tests and benches.
@@ -27,7 +29,7 @@ gyrod_target_defaults(gyrod_with_test_fake_pipeline)
 target_link_libraries(gyrod_with_test_fake_pipeline PRIVATE gyrod_test_fake_pipeline)
 
 gyrod_add_gtest(daemon_e2e_test
-  SOURCES gyrod_e2e_test.cpp child_process.cpp
+  SOURCES gyrod_e2e_test.cpp
   LIBS gyrod_daemon gyrod_daemon_test_support
   LABELS threads)
 add_dependencies(daemon_e2e_test gyrod gyrod_with_test_fake_pipeline)
@@ -42,8 +44,8 @@ set_tests_properties(daemon.systemd_units PROPERTIES LABELS "daemon" SKIP_RETURN
 
 # The shipped gyrod on simulated recordings (the acceptance checks' call).
 gyrod_add_gtest(daemon_replay_e2e_test
-  SOURCES gyrod_replay_e2e_test.cpp child_process.cpp
-  LIBS gyrod_daemon gyrod_capture gyrod_sim
+  SOURCES gyrod_replay_e2e_test.cpp
+  LIBS gyrod_daemon_test_support
   LABELS threads)
 add_dependencies(daemon_replay_e2e_test gyrod)
 target_compile_definitions(daemon_replay_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
@@ -56,18 +58,19 @@ target_link_libraries(gyrod_with_file_leds PRIVATE gyrod_daemon)
 # The shipped gyrod's real pipeline when things go wrong: camera unplug/replug and the
 # other drill faults, SIGKILL and journal recovery, SIGTERM and the LEDs' exit state.
 gyrod_add_gtest(daemon_pipeline_faults_test
-  SOURCES gyrod_pipeline_faults_test.cpp child_process.cpp
-  LIBS gyrod_daemon gyrod_daemon_test_support gyrod_capture gyrod_sim
+  SOURCES gyrod_pipeline_faults_test.cpp
+  LIBS gyrod_daemon_test_support
   LABELS threads)
 add_dependencies(daemon_pipeline_faults_test gyrod gyrod_with_file_leds)
 target_compile_definitions(daemon_pipeline_faults_test PRIVATE
   GYROD_BIN="$<TARGET_FILE:gyrod>"
   GYROD_WITH_FILE_LEDS_BIN="$<TARGET_FILE:gyrod_with_file_leds>")
 
-# No allocation per frame on the integrated path (replaces the global operator new).
+# No allocation per frame on the integrated path (the counting allocator replaces the
+# global operator new).
 gyrod_add_gtest(daemon_pipeline_allocation_test
   SOURCES measurement_pipeline_allocation_test.cpp
-  LIBS gyrod_daemon gyrod_daemon_test_support
+  LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
   LABELS threads)
 
 gyrod_add_gtest(daemon_pipeline_settings_test

@@ -1,8 +1,6 @@
 #include "tests/daemon/child_process.hpp"
 
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -12,18 +10,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tests/daemon/output_text.hpp"
+
 extern char** environ;
 
 namespace gyrod::daemon::testing {
-
-namespace {
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-}  // namespace
 
 ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
                            const std::map<std::string, std::string>& env, const std::string& output_prefix)

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -18,6 +17,7 @@
 
 #include "capture/unique_fd.hpp"
 #include "tests/daemon/child_process.hpp"
+#include "tests/daemon/output_text.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
 
@@ -28,34 +28,15 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 using testing::ChildProcess;
 using ::testing::HasSubstr;
+using testing::last_line;
+using testing::parse_ndjson;
+using testing::read_file;
 using testing::TempDir;
 using testing::TestClient;
 
 const std::string kFake = GYROD_TEST_FAKE_BIN;
 const std::string kShipped = GYROD_BIN;
 const std::string kExample = std::string(GYROD_SOURCE_DIR) + "/config/gyrod.toml";
-
-std::vector<json> records(const std::string& ndjson) {
-  std::vector<json> out;
-  std::istringstream lines(ndjson);
-  for (std::string line; std::getline(lines, line);) out.push_back(json::parse(line));
-  return out;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string last_line(const std::string& text) {
-  const auto end = text.find_last_not_of('\n');
-  if (end == std::string::npos) return "";
-  const auto begin = text.rfind('\n', end);
-  return text.substr(begin == std::string::npos ? 0 : begin + 1,
-                     end - (begin == std::string::npos ? 0 : begin + 1) + 1);
-}
 
 class GyrodE2E : public ::testing::Test {
  protected:
@@ -75,16 +56,6 @@ class GyrodE2E : public ::testing::Test {
     env.emplace("NOTIFY_SOCKET", "");
     return std::make_unique<ChildProcess>(kFake, args, env, dir_ / name);
   }
-  json request(TestClient& c, const std::string& line, const std::string& cls) {
-    c.send_line(line);
-    auto r = c.read_until(cls, 5000ms);
-    if (!r) {
-      ADD_FAILURE() << "no " << cls << " reply to " << line;
-      return json::object();
-    }
-    return *r;
-  }
-
   TempDir dir_;
 };
 
@@ -109,7 +80,7 @@ TEST_F(GyrodE2E, StdoutModeStreamsFramesAndEndsWithASummary) {
   auto gyrod = spawn({"--config", config, "--replay", dir_.path(), "--speed", "max", "--stdout"},
                      "fps=0,frames=300,lose_every=50,no_pointer_every=40");
   ASSERT_EQ(gyrod->wait(120s), 0) << gyrod->stderr_text();
-  const auto out = records(gyrod->stdout_text());
+  const auto out = parse_ndjson(gyrod->stdout_text());
   ASSERT_GE(out.size(), 303u);
   EXPECT_EQ(out.front().at("class"), "VERSION");
   EXPECT_EQ(out.back().at("class"), "SUMMARY");
@@ -151,16 +122,16 @@ TEST_F(GyrodE2E, ClientsStartStopListAndExportOverTheSocket) {
   struct stat st {};
   ASSERT_EQ(::stat(socket_path().c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777u, 0660u);
-  EXPECT_EQ(request(c, R"({"class":"STATUS"})", "STATUS").at("state"), "idle");
-  request(c, R"({"class":"WATCH","decimate":5})", "WATCH");
+  EXPECT_EQ(c.request(R"({"class":"STATUS"})", "STATUS").at("state"), "idle");
+  c.request(R"({"class":"WATCH","decimate":5})", "WATCH");
   const json idle_frame = *c.read_until("FRAME");
   EXPECT_FALSE(idle_frame.contains("t")) << "t before any measurement";
   EXPECT_EQ(idle_frame.at("state"), "idle");
 
-  const json started = request(c, R"({"class":"START","kind":"tape-zero","alpha_s":307.2,"tag":"s"})", "MEASUREMENT");
+  const json started = c.request(R"({"class":"START","kind":"tape-zero","alpha_s":307.2,"tag":"s"})", "MEASUREMENT");
   EXPECT_EQ(started.at("tag"), "s");
   const std::string id = started.at("id");
-  EXPECT_THAT(request(c, R"({"class":"START","kind":"gyro"})", "ERROR").at("message").get<std::string>(),
+  EXPECT_THAT(c.request(R"({"class":"START","kind":"gyro"})", "ERROR").at("message").get<std::string>(),
               HasSubstr("is running; STOP it first"));
   json frame;
   for (int i = 0; i < 200; ++i) {
@@ -169,18 +140,18 @@ TEST_F(GyrodE2E, ClientsStartStopListAndExportOverTheSocket) {
   }
   EXPECT_EQ(frame.at("measurement"), id);
   EXPECT_TRUE(frame.at("mean").is_number());
-  const json summary = request(c, R"({"class":"STOP","note":"done","tag":"x"})", "SUMMARY");
+  const json summary = c.request(R"({"class":"STOP","note":"done","tag":"x"})", "SUMMARY");
   EXPECT_EQ(summary.at("tag"), "x");
   EXPECT_EQ(summary.at("id"), id);
   EXPECT_EQ(summary.at("note"), "done");
   EXPECT_EQ(summary.at("end"), "stopped");
   EXPECT_GT(summary.at("frames").get<int>(), 50);
 
-  const json results = request(c, R"({"class":"RESULTS"})", "RESULTS");
+  const json results = c.request(R"({"class":"RESULTS"})", "RESULTS");
   ASSERT_EQ(results.at("results").size(), 1u);
   EXPECT_EQ(results.at("results")[0].at("mean"), summary.at("mean"));
-  request(c, R"({"class":"ANNOTATE","id":")" + id + R"(","note":"checked"})", "MEASUREMENT");
-  const json exported = request(c, R"({"class":"EXPORT"})", "EXPORT");
+  c.request(R"({"class":"ANNOTATE","id":")" + id + R"(","note":"checked"})", "MEASUREMENT");
+  const json exported = c.request(R"({"class":"EXPORT"})", "EXPORT");
   EXPECT_EQ(exported.at("set").at("t_m").at("value"), summary.at("mean"));
   EXPECT_EQ(exported.at("set").at("latitude_deg"), 50.92);
   EXPECT_EQ(exported.at("set").at("scale_sign"), 1);
@@ -199,7 +170,7 @@ TEST_F(GyrodE2E, SigtermEndsTheMeasurementCleanly) {
   const std::string config = write_config();
   auto gyrod = spawn({"--config", config}, "fps=200");
   TestClient c(socket_path());
-  request(c, R"({"class":"WATCH"})", "WATCH");
+  c.request(R"({"class":"WATCH"})", "WATCH");
   ASSERT_TRUE(c.read_until("FRAME"));
   gyrod->signal(SIGTERM);
   const auto summary = c.read_until("SUMMARY", 60000ms);
@@ -218,7 +189,7 @@ TEST_F(GyrodE2E, SigkillMidMeasurementAndRestartRecoversTheJournal) {
   {
     auto gyrod = spawn({"--config", config}, "fps=200", {}, "first");
     TestClient c(socket_path());
-    request(c, R"({"class":"WATCH"})", "WATCH");
+    c.request(R"({"class":"WATCH"})", "WATCH");
     for (int i = 0; i < 200; ++i) synced_seq = c.read_until("FRAME")->at("seq");
     // journal.fsync_interval_s = 0.2: a second later, all that is certainly on disk.
     std::this_thread::sleep_for(1000ms);
@@ -227,9 +198,9 @@ TEST_F(GyrodE2E, SigkillMidMeasurementAndRestartRecoversTheJournal) {
   }
   auto again = spawn({"--config", config}, "fps=200", {}, "second");
   TestClient c(socket_path());
-  const json status = request(c, R"({"class":"STATUS"})", "STATUS");
+  const json status = c.request(R"({"class":"STATUS"})", "STATUS");
   EXPECT_EQ(status.at("recovered"), 1);
-  const json results = request(c, R"({"class":"RESULTS"})", "RESULTS");
+  const json results = c.request(R"({"class":"RESULTS"})", "RESULTS");
   ASSERT_EQ(results.at("results").size(), 1u);
   const json& r = results.at("results")[0];
   EXPECT_EQ(r.at("end"), "recovered");
@@ -267,13 +238,13 @@ TEST_F(GyrodE2E, FiftyClientsOneStuck) {
         next[i] = seq + 1;
       });
     }
-    frames = request(status_client, R"({"class":"STATUS"})", "STATUS").at("frames");
+    frames = status_client.request(R"({"class":"STATUS"})", "STATUS").at("frames");
     std::this_thread::sleep_for(2ms);
   }
   EXPECT_GE(frames, 2500) << "the pipeline stalled behind the stuck client";
   // A reading client misses a frame only if the socket thread itself fell behind (on
   // a slow, sanitised build), and then STATUS counts it in "dropped".
-  const std::int64_t dropped = request(status_client, R"({"class":"STATUS"})", "STATUS").at("dropped");
+  const std::int64_t dropped = status_client.request(R"({"class":"STATUS"})", "STATUS").at("dropped");
   if (dropped == 0) {
     EXPECT_TRUE(in_order) << "a reading client lost frames the socket thread did not drop";
   }
@@ -286,18 +257,18 @@ TEST_F(GyrodE2E, CameraUnplugAndReplugMidMeasurement) {
   const std::string config = write_config();
   auto gyrod = spawn({"--config", config}, "fps=100,unplug_at=1.0,unplug_for=1.5");
   TestClient c(socket_path());
-  request(c, R"({"class":"WATCH"})", "WATCH");
+  c.request(R"({"class":"WATCH"})", "WATCH");
   const std::string id = c.read_until("FRAME")->at("measurement");
   bool saw_waiting = false;
   const auto deadline = std::chrono::steady_clock::now() + 6s;
   TestClient status_client(socket_path());
   while (!saw_waiting && std::chrono::steady_clock::now() < deadline) {
-    saw_waiting = request(status_client, R"({"class":"STATUS"})", "STATUS").at("source_state") == "waiting";
+    saw_waiting = status_client.request(R"({"class":"STATUS"})", "STATUS").at("source_state") == "waiting";
     std::this_thread::sleep_for(50ms);
   }
   EXPECT_TRUE(saw_waiting);
   std::this_thread::sleep_for(2000ms);  // the camera is back
-  const json status = request(status_client, R"({"class":"STATUS"})", "STATUS");
+  const json status = status_client.request(R"({"class":"STATUS"})", "STATUS");
   EXPECT_EQ(status.at("source_state"), "streaming");
   EXPECT_EQ(status.at("measurement"), id) << "the measurement did not survive the unplug";
   const std::string leds = read_file(dir_ / "leds");

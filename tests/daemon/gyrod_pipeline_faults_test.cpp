@@ -16,7 +16,6 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -25,9 +24,10 @@
 #include <signal.h>
 #include <sys/stat.h>
 
-#include "capture/image_sequence_writer.hpp"
 #include "sim/measurement_simulator.hpp"
 #include "tests/daemon/child_process.hpp"
+#include "tests/daemon/output_text.hpp"
+#include "tests/daemon/simulated_replay.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
 
@@ -38,6 +38,9 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 using testing::ChildProcess;
 using ::testing::HasSubstr;
+using testing::last_line;
+using testing::parse_ndjson;
+using testing::read_file;
 using testing::TempDir;
 using testing::TestClient;
 namespace fs = std::filesystem;
@@ -72,14 +75,9 @@ class Recording {
     params_.timing.fps = kFps;
     params_.timing.duration_s = static_cast<double>(kFrames - 1) / kFps;
     params_.seed = 3;
-    sim::MeasurementSimulator simulator(params_);
     path_ = dir_ / "seq";
-    capture::image_sequence::Writer writer(path_, capture::image_sequence::ImageFormat::jpeg, 92);
-    cv::Mat image;
-    while (const auto frame = simulator.next()) {
-      simulator.render(*frame, image);
-      writer.write(image, frame->sequence, frame->t_s);
-      truth_.push_back({frame->t_s, frame->true_position_incr});
+    for (const auto& frame : testing::render_image_sequence(path_, params_)) {
+      truth_.push_back({frame.t_s, frame.true_position_incr});
     }
   }
   TempDir dir_;
@@ -88,32 +86,10 @@ class Recording {
   std::vector<Truth> truth_;
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<json> parse_ndjson(const std::string& text) {
-  std::vector<json> out;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) out.push_back(json::parse(line));
-  return out;
-}
-
 std::int64_t count_samples(const std::string& journal) {
   std::int64_t n = 0;
   for (std::size_t at = 0; (at = journal.find("\"class\":\"SAMPLE\"", at)) != std::string::npos; ++at) ++n;
   return n;
-}
-
-std::string last_line(const std::string& text) {
-  const auto end = text.find_last_not_of('\n');
-  if (end == std::string::npos) return "";
-  const auto begin = text.rfind('\n', end);
-  const std::size_t from = begin == std::string::npos ? 0 : begin + 1;
-  return text.substr(from, end - from + 1);
 }
 
 // A FRAME (or a journal SAMPLE) is the truth's frame `seq`: its time since the first
@@ -139,10 +115,8 @@ class PipelineFaults : public ::testing::Test {
     const sim::SceneParams& scene = Recording::get().scene();
     const std::string path = dir_ / "gyrod.toml";
     std::ofstream(path) << "[source]\nuri = \"replay:" << Recording::get().path() << "\"\n"
-                        << source_extra << "[scale]\nzero_px = " << scene.scale.zero_px
-                        << "\npx_per_incr = " << scene.scale.px_per_incr << "\nsign = " << scene.scale.sign
-                        << "\n[pointer]\nrows = [" << scene.pointer_top_px << ", " << scene.pointer_bottom_px
-                        << "]\n[measurement]\nkind = \"tape-zero\"\n[socket]\npath = \"" << socket_path()
+                        << source_extra << testing::scene_toml(scene)
+                        << "[measurement]\nkind = \"tape-zero\"\n[socket]\npath = \"" << socket_path()
                         << "\"\n[journal]\ndirectory = \"" << (dir_ / "state") << "\"\nfsync_interval_s = 0.2\n"
                         << extra;
     return path;
@@ -154,20 +128,11 @@ class PipelineFaults : public ::testing::Test {
         program, args, std::map<std::string, std::string>{{"NOTIFY_SOCKET", ""}, {"GYROD_FAKE_LEDS", dir_ / "leds"}},
         dir_ / name);
   }
-  json request(TestClient& c, const std::string& line, const std::string& cls) {
-    c.send_line(line);
-    auto r = c.read_until(cls, 10000ms);
-    if (!r) {
-      ADD_FAILURE() << "no " << cls << " reply to " << line;
-      return json::object();
-    }
-    return *r;
-  }
   // Polls STATUS until `state` or the deadline.
   bool wait_for_source_state(TestClient& c, const std::string& state, std::chrono::seconds timeout) {
     const auto deadline = Clock::now() + timeout;
     while (Clock::now() < deadline) {
-      if (request(c, R"({"class":"STATUS"})", "STATUS").value("source_state", "") == state) return true;
+      if (c.request(R"({"class":"STATUS"})", "STATUS").value("source_state", "") == state) return true;
       std::this_thread::sleep_for(10ms);
     }
     return false;
@@ -186,7 +151,7 @@ TEST_F(PipelineFaults, CameraUnplugAndReplugMidMeasurement) {
   const std::string config = write_config("speed = 4\nfaults = \"unplug@100:1\"\n");
   auto gyrod = spawn(kShipped, {"--config", config}, "gyrod");
   TestClient watcher(socket_path(), 20000ms);
-  request(watcher, R"({"class":"WATCH"})", "WATCH");
+  watcher.request(R"({"class":"WATCH"})", "WATCH");
   TestClient status(socket_path());
   std::vector<json> frames;
   std::optional<json> summary;
@@ -201,7 +166,7 @@ TEST_F(PipelineFaults, CameraUnplugAndReplugMidMeasurement) {
       if (cls == "SUMMARY") summary = std::move(r);
     });
     if (!saw_streaming_again) {
-      const std::string state = request(status, R"({"class":"STATUS"})", "STATUS").value("source_state", "");
+      const std::string state = status.request(R"({"class":"STATUS"})", "STATUS").value("source_state", "");
       saw_waiting = saw_waiting || state == "waiting";
       saw_streaming_again = saw_waiting && state == "streaming";
     }
@@ -294,7 +259,7 @@ TEST_F(PipelineFaults, SigkillMidMeasurementThenRestartRecoversTheJournal) {
   {
     auto gyrod = spawn(kShipped, {"--config", config}, "first");
     TestClient c(socket_path(), 20000ms);
-    request(c, R"({"class":"WATCH"})", "WATCH");
+    c.request(R"({"class":"WATCH"})", "WATCH");
     while (seen < 50) {
       const auto frame = c.read_until("FRAME", 20000ms);
       ASSERT_TRUE(frame) << gyrod->stderr_text();
@@ -316,8 +281,8 @@ TEST_F(PipelineFaults, SigkillMidMeasurementThenRestartRecoversTheJournal) {
 
   auto again = spawn(kShipped, {"--config", config}, "second");
   TestClient c(socket_path(), 20000ms);
-  EXPECT_EQ(request(c, R"({"class":"STATUS"})", "STATUS").at("recovered"), 1);
-  const json results = request(c, R"({"class":"RESULTS"})", "RESULTS");
+  EXPECT_EQ(c.request(R"({"class":"STATUS"})", "STATUS").at("recovered"), 1);
+  const json results = c.request(R"({"class":"RESULTS"})", "RESULTS");
   ASSERT_EQ(results.at("results").size(), 1u) << results.dump();
   const json& r = results.at("results")[0];
   EXPECT_EQ(r.at("id"), id);
@@ -350,7 +315,7 @@ TEST_F(PipelineFaults, SigtermEndsCleanlyWithTheLedsInTheirExitState) {
   const std::string config = write_config("speed = 2\nfaults = \"unplug@50:1.5\"\n");
   auto gyrod = spawn(kWithFileLeds, {"--config", config}, "gyrod");
   TestClient watcher(socket_path(), 20000ms);
-  request(watcher, R"({"class":"WATCH"})", "WATCH");
+  watcher.request(R"({"class":"WATCH"})", "WATCH");
   TestClient status(socket_path());
   ASSERT_TRUE(wait_for_source_state(status, "waiting", 60s)) << gyrod->stderr_text();
   ASSERT_TRUE(wait_for_source_state(status, "streaming", 60s)) << gyrod->stderr_text();

@@ -2,11 +2,11 @@
 //   gyrod --config FILE --replay DIR --speed max --stdout
 // on image-sequence directories rendered by the simulator (whose truth is known),
 // through the fake V4L2 device, the readout and the fitter. Also the built-in sim
-// source, SIGTERM, and bad replays.
+// source, SIGTERM, bad replays, and the names of gyrod's threads.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <set>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -14,10 +14,11 @@
 #include <nlohmann/json.hpp>
 #include <signal.h>
 
-#include "capture/image_sequence_writer.hpp"
-#include "sim/measurement_simulator.hpp"
 #include "tests/daemon/child_process.hpp"
+#include "tests/daemon/output_text.hpp"
+#include "tests/daemon/simulated_replay.hpp"
 #include "tests/daemon/temp_dir.hpp"
+#include "tests/daemon/test_client.hpp"
 
 namespace gyrod::daemon {
 namespace {
@@ -26,43 +27,18 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 using testing::ChildProcess;
 using ::testing::HasSubstr;
+using testing::parse_ndjson;
+using testing::render_image_sequence;
+using testing::scene_toml;
 using testing::TempDir;
+using testing::TestClient;
 namespace fs = std::filesystem;
 
 const std::string kShipped = GYROD_BIN;
 
-std::vector<json> parse_ndjson(const std::string& text) {
-  std::vector<json> out;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) out.push_back(json::parse(line));
-  return out;
-}
-
-struct Rendered {
-  std::vector<sim::SimulatedFrame> frames;
-  sim::SimulationParams params;
-};
-
-// Renders a simulated measurement into an image-sequence directory, as gyrosim does.
-Rendered render_sequence(const fs::path& dir, sim::SimulationParams params) {
-  sim::MeasurementSimulator simulator(params);
-  capture::image_sequence::Writer writer(dir, capture::image_sequence::ImageFormat::jpeg, 92);
-  Rendered out{{}, params};
-  cv::Mat image;
-  while (auto frame = simulator.next()) {
-    simulator.render(*frame, image);
-    writer.write(image, frame->sequence, frame->t_s);
-    out.frames.push_back(*frame);
-  }
-  return out;
-}
-
 std::string write_config(const fs::path& dir, const sim::SceneParams& scene, const std::string& extra = "") {
   const fs::path path = dir / "gyrod.toml";
-  std::ofstream(path) << "[scale]\nzero_px = " << scene.scale.zero_px << "\npx_per_incr = " << scene.scale.px_per_incr
-                      << "\nsign = " << scene.scale.sign << "\n[pointer]\nrows = [" << scene.pointer_top_px << ", "
-                      << scene.pointer_bottom_px << "]\n"
-                      << extra;
+  std::ofstream(path) << scene_toml(scene) << extra;
   return path;
 }
 
@@ -80,7 +56,7 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   params.timing.jitter_s = 0.002;
   params.timing.drop_probability = 0.01;
   params.seed = 11;
-  const Rendered truth = render_sequence(dir_ / "seq", params);
+  const std::vector<sim::SimulatedFrame> truth = render_image_sequence(dir_ / "seq", params);
   const std::string config = write_config(dir_.path(), params.scene, "[measurement]\nkind = \"tape-zero\"\n");
 
   ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout"}, {},
@@ -89,7 +65,7 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   ASSERT_TRUE(status) << "gyrod did not finish";
   ASSERT_EQ(*status, 0) << gyrod.stderr_text();
   const auto records = parse_ndjson(gyrod.stdout_text());
-  ASSERT_GE(records.size(), truth.frames.size() + 2);
+  ASSERT_GE(records.size(), truth.size() + 2);
   EXPECT_EQ(records.front().at("class"), "VERSION");
   EXPECT_EQ(records.back().at("class"), "SUMMARY");
 
@@ -98,8 +74,8 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   double sum_sq_px = 0.0;
   for (const auto& r : records) {
     if (r.at("class") != "FRAME") continue;
-    ASSERT_LT(i, truth.frames.size());
-    const auto& f = truth.frames[i++];
+    ASSERT_LT(i, truth.size());
+    const auto& f = truth[i++];
     EXPECT_EQ(r.at("seq").get<std::int64_t>(), f.sequence);
     EXPECT_NEAR(r.at("t").get<double>(), f.t_s, 1e-6);
     ASSERT_TRUE(r.contains("position")) << r.dump();
@@ -107,13 +83,13 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
     sum_sq_px += error_px * error_px;
     EXPECT_NEAR(r.at("position").get<double>(), f.true_position_incr, 0.01);
   }
-  EXPECT_EQ(i, truth.frames.size());
+  EXPECT_EQ(i, truth.size());
   EXPECT_LT(std::sqrt(sum_sq_px / static_cast<double>(i)), 0.05) << "RMS readout error, px";
 
   const json& summary = records.back();
-  EXPECT_EQ(summary.at("frames").get<std::int64_t>(), static_cast<std::int64_t>(truth.frames.size()));
+  EXPECT_EQ(summary.at("frames").get<std::int64_t>(), static_cast<std::int64_t>(truth.size()));
   EXPECT_EQ(summary.at("frames_lost").get<std::int64_t>(),
-            truth.frames.back().sequence + 1 - static_cast<std::int64_t>(truth.frames.size()));
+            truth.back().sequence + 1 - static_cast<std::int64_t>(truth.size()));
   ASSERT_TRUE(summary.contains("mean") && summary.contains("mean_sigma")) << summary.dump();
   const double mean = summary.at("mean").get<double>();
   const double sigma = summary.at("mean_sigma").get<double>();
@@ -128,7 +104,7 @@ TEST_F(ShippedGyrod, FramesWithoutAPointerSayWhyAndCarryNoPosition) {
   sim::SimulationParams params;
   params.timing.duration_s = 4.0;
   params.scene.pointer_depth = 0.0;  // the pointer is invisible
-  render_sequence(dir_ / "seq", params);
+  render_image_sequence(dir_ / "seq", params);
   const std::string config = write_config(dir_.path(), params.scene);
   ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout"}, {},
                      dir_ / "gyrod");
@@ -176,6 +152,35 @@ TEST_F(ShippedGyrod, TheBuiltInSimulatorRunsAndSigtermEndsWithASummary) {
   int with_position = 0;
   for (const auto& r : records) with_position += r.at("class") == "FRAME" && r.contains("position");
   EXPECT_GT(with_position, 0);
+}
+
+// `top -H -p $(pidof gyrod)` tells the threads apart: each is named after its job
+// while the pipeline runs (the main thread keeps the program's name).
+TEST_F(ShippedGyrod, EveryThreadIsNamedAfterItsJob) {
+  const fs::path config = dir_ / "sim.toml";
+  std::ofstream(config) << "[source]\nuri = \"sim\"\n[socket]\npath = \"" << (dir_ / "gyrod.sock")
+                        << "\"\n[journal]\ndirectory = \"" << (dir_ / "state") << "\"\n";
+  ChildProcess gyrod(kShipped, {"--config", config}, {{"NOTIFY_SOCKET", ""}}, dir_ / "gyrod");
+  {
+    TestClient client(dir_ / "gyrod.sock");
+    client.request(R"({"class":"WATCH"})", "WATCH");
+    ASSERT_TRUE(client.read_until("FRAME")) << gyrod.stderr_text();
+  }
+  std::multiset<std::string> names;
+  for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(gyrod.pid()) + "/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    if (std::getline(comm, name)) names.insert(name);
+  }
+  std::string listed;
+  for (const auto& n : names) listed += " " + n;
+  for (const char* job :
+       {"gyrod-capture", "gyrod-fake-v4l2", "gyrod-process", "gyrod-socket", "gyrod-journal", "gyrod-recorder"}) {
+    EXPECT_GE(names.count(job), 1u) << job << " in the threads:" << listed;
+  }
+  EXPECT_EQ(names.count("gyrod"), 1u) << "only the main thread keeps the program's name; threads:" << listed;
+  gyrod.signal(SIGTERM);
+  EXPECT_EQ(gyrod.wait(120s), 0) << gyrod.stderr_text();
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -15,12 +14,14 @@
 
 #include "daemon/journal_reader.hpp"
 #include "daemon/journal_recovery.hpp"
+#include "tests/daemon/output_text.hpp"
 #include "tests/daemon/temp_dir.hpp"
 
 namespace gyrod::daemon {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::read_file;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
@@ -44,13 +45,6 @@ FrameRecord sample(const MeasurementInfo& i, std::int64_t seq) {
   f.fit.mean_incr = 0.08 + 1e-6 * static_cast<double>(seq);
   f.fit.mean_sigma_incr = 0.01;
   return f;
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST(Journal, WhatIsWrittenComesBack) {
@@ -109,7 +103,7 @@ std::string unfinished_journal(const TempDir& dir, int samples) {
     for (int k = 0; k < samples; ++k) journal.sample(sample(i, k));
     // Destroyed without close(): the file ends after the last sync, like a SIGKILL.
   }
-  return read_all(dir / "journal/20250301-101502-gyro.ndjson");
+  return read_file(dir / "journal/20250301-101502-gyro.ndjson");
 }
 
 TEST(JournalRecovery, EveryCutOfTheLastRecordLosesOnlyThatRecord) {
@@ -193,7 +187,7 @@ TEST(JournalRecovery, GarbageEndsTheValidPart) {
   // More than a torn line was cut: the original is kept whole.
   ASSERT_EQ(scan.recovered.size(), 1u);
   EXPECT_EQ(scan.recovered[0].damaged_copy, dir / "journal/20250301-101502-gyro.ndjson.damaged");
-  EXPECT_EQ(read_all(scan.recovered[0].damaged_copy), full);
+  EXPECT_EQ(read_file(scan.recovered[0].damaged_copy), full);
 }
 
 TEST(JournalRecovery, AJournalStillBeingWrittenIsLeftAlone) {
@@ -232,7 +226,7 @@ TEST(JournalRecovery, SigkillMidMeasurement) {
   std::size_t lines_seen = 0;
   for (int k = 0; k < 1000 && lines_seen < 300; ++k) {
     std::this_thread::sleep_for(5ms);
-    const std::string text = read_all(path);
+    const std::string text = read_file(path);
     lines_seen = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
   }
   ::kill(child, SIGKILL);

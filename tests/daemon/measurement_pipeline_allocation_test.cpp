@@ -1,7 +1,7 @@
 // No allocation per frame after warm-up on the integrated path: the daemon in-process
 // (Daemon: processing loop, socket server with a WATCH client, journal) around the
-// shipped MeasurementPipeline on the `sim` source, paced `max`. This binary replaces
-// the global operator new; allocations are counted on the processing thread only,
+// shipped MeasurementPipeline on the `sim` source, paced `max`. This binary links the
+// counting allocator (tests/support); allocations are counted on the processing thread,
 // from frame kWarmUp on for kCounted frames: MeasurementPipeline::next (capture pop,
 // grey view or MJPEG decode, readout, fit, the record), the loop's bookkeeping, the
 // journal's and the socket's publishers (lock-free pushes), and the --stdout publisher
@@ -10,10 +10,8 @@
 // the fake device's thread (its per-frame random streams), which a camera does not.
 // With an MJPEG source, libturbojpeg's own buffers come from malloc, not operator new,
 // and are not counted (its decode is measured by bench_capture_mjpeg_decode).
-#include <atomic>
-#include <cstdlib>
+#include <cstdint>
 #include <fstream>
-#include <new>
 #include <thread>
 
 #include <fcntl.h>
@@ -30,88 +28,7 @@
 #include "daemon/publisher.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
-
-namespace {
-
-thread_local bool t_counting = false;
-thread_local bool t_test_thread = false;  // the test's own client: not gyrod
-std::atomic<bool> g_any_thread{false};
-std::atomic<long> g_counted{0};      // on the processing thread in the window
-std::atomic<long> g_all_threads{0};  // on every thread in the window
-
-void* counted(std::size_t size) {
-  if (t_counting) g_counted.fetch_add(1, std::memory_order_relaxed);
-  if (g_any_thread.load(std::memory_order_relaxed) && !t_test_thread) {
-    g_all_threads.fetch_add(1, std::memory_order_relaxed);
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* counted_aligned(std::size_t size, std::align_val_t alignment) {
-  if (t_counting) g_counted.fetch_add(1, std::memory_order_relaxed);
-  if (g_any_thread.load(std::memory_order_relaxed) && !t_test_thread) {
-    g_all_threads.fetch_add(1, std::memory_order_relaxed);
-  }
-  const auto a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-// NOLINTBEGIN(cppcoreguidelines-no-malloc): the point of this file
-void* operator new(std::size_t size) {
-  return counted(size);
-}
-void* operator new[](std::size_t size) {
-  return counted(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return counted_aligned(size, alignment);
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return counted_aligned(size, alignment);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-// NOLINTEND(cppcoreguidelines-no-malloc)
+#include "tests/support/counting_allocator.hpp"
 
 namespace gyrod::daemon {
 namespace {
@@ -135,23 +52,16 @@ class CountingPipeline final : public Pipeline {
 
   void start(Heartbeat& heartbeat) override { inner_.start(heartbeat); }
   StepResult next(std::chrono::milliseconds timeout, PipelineFrame& out) override {
-    if (frames_ == kWarmUp && !t_counting) {
-      g_counted = 0;
-      g_all_threads = 0;
-      t_counting = true;
-      g_any_thread = true;
-    }
+    if (frames_ == kWarmUp && !counting_) open_window();
     const StepResult r = inner_.next(timeout, out);
     if (r == StepResult::frame) {
       stream_.frame(out.record);
       if (++frames_ == kWarmUp + kCounted) {
-        t_counting = false;
-        g_any_thread = false;
+        close_window();
         counted_frames_ = kCounted;
       }
-    } else if (r == StepResult::end_of_stream) {
-      t_counting = false;
-      g_any_thread = false;
+    } else if (r == StepResult::end_of_stream && counting_) {
+      close_window();
     }
     return r;
   }
@@ -163,13 +73,32 @@ class CountingPipeline final : public Pipeline {
 
   [[nodiscard]] int counted_frames() const { return counted_frames_; }
   [[nodiscard]] bool stdout_healthy() const { return stream_.healthy(); }
+  // In the window: on the processing thread, and on all threads but the test's client.
+  [[nodiscard]] long processing_allocations() const { return processing_allocations_; }
+  [[nodiscard]] long all_allocations() const { return all_allocations_; }
 
  private:
+  void open_window() {
+    counting_ = true;
+    processing_at_open_ = gyrod::testing::thread_allocation_count();
+    all_at_open_ = gyrod::testing::allocation_count();
+  }
+  void close_window() {
+    processing_allocations_ = static_cast<long>(gyrod::testing::thread_allocation_count() - processing_at_open_);
+    all_allocations_ = static_cast<long>(gyrod::testing::allocation_count() - all_at_open_);
+    counting_ = false;
+  }
+
   MeasurementPipeline inner_;
   capture::UniqueFd null_;
   StreamPublisher stream_;
   int frames_ = 0;
   int counted_frames_ = 0;
+  bool counting_ = false;
+  std::uint64_t processing_at_open_ = 0;
+  std::uint64_t all_at_open_ = 0;
+  long processing_allocations_ = 0;
+  long all_allocations_ = 0;
 };
 
 class SilentNotifier final : public Notifier {
@@ -201,20 +130,19 @@ Count run(bool mjpeg) {
   int status = -1;
   std::thread runner([&] { status = daemon.run(-1); });
   Count c;
-  t_test_thread = true;
   {
+    const gyrod::testing::UncountedThreadScope not_gyrod;  // the test's own client
     testing::TestClient client(config.socket.path, 20000ms);
     client.send_line(R"({"class":"WATCH"})");
     while (const auto line = client.read_line(20000ms)) {
       if (line->find("\"class\":\"FRAME\"") != std::string::npos) ++c.client_frames;
     }
   }
-  t_test_thread = false;
   runner.join();
   EXPECT_EQ(status, 0);
   EXPECT_TRUE(probe.stdout_healthy());
-  c.processing = g_counted.load();
-  c.all_threads = g_all_threads.load();
+  c.processing = probe.processing_allocations();
+  c.all_threads = probe.all_allocations();
   c.frames = probe.counted_frames();
   return c;
 }

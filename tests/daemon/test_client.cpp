@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -81,6 +82,16 @@ std::optional<nlohmann::json> TestClient::read_until(const std::string& cls, std
     if (!record) return std::nullopt;
     if (record->value("class", "") == cls) return record;
   }
+}
+
+nlohmann::json TestClient::request(const std::string& line, const std::string& cls, std::chrono::milliseconds timeout) {
+  send_line(line);
+  auto reply = read_until(cls, timeout);
+  if (!reply) {
+    ADD_FAILURE() << "no " << cls << " reply to " << line;
+    return nlohmann::json::object();
+  }
+  return *reply;
 }
 
 int TestClient::pump(const std::function<void(const std::string&)>& on_line) {

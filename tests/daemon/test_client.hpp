@@ -29,6 +29,10 @@ class TestClient {
   /// Reads until a record of `cls` arrives; nullopt on timeout or EOF.
   std::optional<nlohmann::json> read_until(const std::string& cls,
                                            std::chrono::milliseconds timeout = std::chrono::milliseconds(30000));
+  /// Sends `line` and reads until the reply of class `cls`; on timeout or EOF fails the
+  /// test (naming the request) and returns an empty object.
+  nlohmann::json request(const std::string& line, const std::string& cls,
+                         std::chrono::milliseconds timeout = std::chrono::milliseconds(10000));
   [[nodiscard]] bool eof() const { return eof_; }
   [[nodiscard]] int fd() const { return fd_.get(); }
   /// Reads what is available without waiting; returns complete lines consumed.

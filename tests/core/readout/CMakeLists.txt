@@ -4,5 +4,6 @@ gyrod_add_gtest(core_readout_test
           line_position_bound_test.cpp pointer_readout_test.cpp camera_shift_monitor_test.cpp
           scale_calibration_test.cpp learned_background_test.cpp
   LIBS gyrod_core gyrod_sim)
-# Its own binary: it replaces the global operator new to count allocations.
-gyrod_add_gtest(core_readout_allocation_test SOURCES readout_allocation_test.cpp LIBS gyrod_core gyrod_sim)
+# Its own binary: the counting allocator replaces its global operator new.
+gyrod_add_gtest(core_readout_allocation_test SOURCES readout_allocation_test.cpp
+  LIBS gyrod_core gyrod_sim gyrod_counting_allocator)

@@ -1,97 +1,12 @@
-// No allocation per frame after warm-up: this binary replaces the global operator new
-// and counts every allocation made while the readout processes frames.
-#include <atomic>
-#include <cstdlib>
-#include <new>
+// No allocation per frame after warm-up: this binary links the counting allocator
+// (tests/support) and counts every allocation made while the readout processes frames.
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/readout/pointer_readout.hpp"
 #include "tests/core/readout/sim_frames.hpp"
-
-namespace {
-
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-
-void* counted_allocation(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) {
-    throw std::bad_alloc();
-  }
-  return p;
-}
-
-void* counted_aligned_allocation(std::size_t size, std::align_val_t alignment) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  const auto a = static_cast<std::size_t>(alignment);
-  void* p = std::aligned_alloc(a, (size + a - 1) / a * a);
-  if (p == nullptr) {
-    throw std::bad_alloc();
-  }
-  return p;
-}
-
-}  // namespace
-
-// NOLINTBEGIN(cppcoreguidelines-no-malloc): the point of this file
-void* operator new(std::size_t size) {
-  return counted_allocation(size);
-}
-void* operator new[](std::size_t size) {
-  return counted_allocation(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_allocation(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_allocation(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return counted_aligned_allocation(size, alignment);
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return counted_aligned_allocation(size, alignment);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-// NOLINTEND(cppcoreguidelines-no-malloc)
+#include "tests/support/counting_allocator.hpp"
 
 namespace gyrod::core::readout {
 namespace {
@@ -99,11 +14,9 @@ namespace {
 // Allocations made by `work` alone.
 template <typename Work>
 long allocations_during(Work&& work) {
-  g_allocations = 0;
-  g_counting = true;
+  const std::uint64_t before = gyrod::testing::allocation_count();
   work();
-  g_counting = false;
-  return g_allocations.load();
+  return static_cast<long>(gyrod::testing::allocation_count() - before);
 }
 
 std::vector<cv::Mat> sweep(const sim::SceneParams& scene, int count) {
