@@ -4,24 +4,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/near_miss.hpp"
+
 namespace gyrod::config {
 
 namespace {
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
 
 std::string format_number(double x) {
   std::ostringstream os;
@@ -249,17 +236,8 @@ void TomlSection::finish() {
     const std::string_view name = key.str();
     if (std::find(declared_.begin(), declared_.end(), name) != declared_.end()) continue;
     std::string what = dotted(name) + ": unknown key";
-    const std::string* closest = nullptr;
-    std::size_t best = 3;  // suggest only near misses
-    for (const auto& d : declared_) {
-      const std::size_t distance = edit_distance(name, d);
-      if (distance < best) {
-        best = distance;
-        closest = &d;
-      }
-    }
-    if (closest != nullptr) {
-      what += "; did you mean '" + *closest + "'?";
+    if (const auto closest = core::nearest_name(name, declared_)) {
+      what += "; did you mean '" + std::string(*closest) + "'?";
     } else {
       std::string listed;
       for (const auto& d : declared_) listed += (listed.empty() ? "" : ", ") + d;

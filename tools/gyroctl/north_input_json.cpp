@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/near_miss.hpp"
 
 namespace gyrod::tools::gyroctl {
 
@@ -24,21 +25,6 @@ using nlohmann::json;
 
 constexpr std::string_view kQuantityShape = R"({"value": x, "sigma": s})";
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string lower(std::string_view s) {
   std::string out(s);
   std::transform(out.begin(), out.end(), out.begin(),
@@ -47,23 +33,19 @@ std::string lower(std::string_view s) {
 }
 
 std::string unknown_key_message(const std::string& key) {
-  std::string best;
-  std::size_t best_distance = 3;  // suggest only near misses
   std::vector<std::string_view> known;
   for (std::size_t i = 0; i < kInputCount; ++i) known.push_back(core::north::input_name(static_cast<InputId>(i)));
   known.push_back("scale_sign");
   known.push_back("meta");
-  for (const auto name : known) {
-    const std::string k = lower(key);
-    const bool prefix = k.size() >= 3 && (name.starts_with(k) || k.starts_with(name));  // latitude -> latitude_deg
-    const std::size_t d = k == name ? 0 : prefix ? 1 : edit_distance(k, name);
-    if (d < best_distance) {
-      best_distance = d;
-      best = name;
-    }
-  }
+  // Case-blind, and a long enough prefix is a near miss too: latitude -> latitude_deg.
+  const auto distance = [](std::string_view k, std::string_view name) {
+    const bool prefix = k.size() >= 3 && (name.starts_with(k) || k.starts_with(name));
+    return k == name ? std::size_t{0} : prefix ? std::size_t{1} : core::edit_distance(k, name);
+  };
   std::string message = "unknown key '" + key + "'";
-  if (!best.empty()) message += " (did you mean '" + best + "'?)";
+  if (const auto best = core::nearest_name(lower(key), known, distance)) {
+    message += " (did you mean '" + std::string(*best) + "'?)";
+  }
   return message + "; the keys are listed in docs/north.md and in gyroctl north --help";
 }
 
