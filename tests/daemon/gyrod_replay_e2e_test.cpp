@@ -178,7 +178,15 @@ TEST_F(ShippedGyrod, EveryThreadIsNamedAfterItsJob) {
        {"gyrod-capture", "gyrod-fake-v4l2", "gyrod-process", "gyrod-socket", "gyrod-journal", "gyrod-recorder"}) {
     EXPECT_GE(names.count(job), 1u) << job << " in the threads:" << listed;
   }
-  EXPECT_EQ(names.count("gyrod"), 1u) << "only the main thread keeps the program's name; threads:" << listed;
+  // ThreadSanitizer's runtime starts a background thread of its own, named like the
+  // program; no other thread may keep the program's name.
+#if defined(__SANITIZE_THREAD__)
+  constexpr std::size_t kRuntimeThreads = 1;
+#else
+  constexpr std::size_t kRuntimeThreads = 0;
+#endif
+  EXPECT_EQ(names.count("gyrod"), 1u + kRuntimeThreads)
+      << "only the main thread keeps the program's name; threads:" << listed;
   gyrod.signal(SIGTERM);
   EXPECT_EQ(gyrod.wait(120s), 0) << gyrod.stderr_text();
 }
