@@ -22,6 +22,15 @@ option(GYROD_WERROR "Treat warnings as errors" ON)
 set(GYROD_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 option(GYROD_BUILD_TESTS "Build the test suite" ON)
 option(GYROD_BUILD_BENCH "Build the benchmarks" ON)
+# Unity builds compile a folder's sources in batches: the heavy headers (nlohmann,
+# CLI11, Eigen, OpenCV, GoogleTest) are parsed and their templates instantiated once per
+# batch instead of once per file, which halves a clean build (the CI's cost). Turn it
+# off for quick incremental rebuilds of one file: -DGYROD_UNITY_BUILD=OFF.
+option(GYROD_UNITY_BUILD "Compile each target's sources in batches" ON)
+if(GYROD_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GyrodDependencies)

@@ -5,12 +5,17 @@
 // convention: -1 (MAP_FAILED for mmap) and errno.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
+#include <linux/videodev2.h>
 #include <poll.h>
 #include <sys/types.h>
 
 namespace gyrod::capture {
+
+/// The only buffer type gyrod uses: single-planar video capture.
+inline constexpr std::uint32_t kCaptureType = V4L2_BUF_TYPE_VIDEO_CAPTURE;
 
 class DeviceIo {
  public:

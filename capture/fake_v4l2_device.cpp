@@ -21,7 +21,6 @@ namespace gyrod::capture {
 
 namespace {
 
-constexpr std::uint32_t kCaptureType = V4L2_BUF_TYPE_VIDEO_CAPTURE;
 constexpr std::uint32_t kPageBytes = 4096;
 constexpr std::uint32_t kStrayIndexOffset = 7;
 

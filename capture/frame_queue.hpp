@@ -13,7 +13,7 @@
 #include <chrono>
 #include <cstddef>
 
-#include <readerwriterqueue/readerwritercircularbuffer.h>
+#include "capture/moodycamel_queues.hpp"
 
 namespace gyrod::capture {
 

@@ -15,8 +15,6 @@ namespace gyrod::capture {
 
 namespace {
 
-constexpr std::uint32_t kCaptureType = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-
 const char* field_name(std::uint32_t field) {
   switch (field) {
     case V4L2_FIELD_TOP:

@@ -31,6 +31,7 @@ add_library(gyrod_daemon STATIC
   snapshot_writer.cpp
   socket_listener.cpp
   socket_server.cpp
+  state_directory.cpp
   systemd_notifier.cpp
   utc_time.cpp
   write_all.cpp

@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "daemon/log.hpp"
 #include "daemon/snapshot_writer.hpp"
+#include "daemon/state_directory.hpp"
 #include "daemon/utc_time.hpp"
 
 namespace gyrod::daemon {
@@ -46,12 +47,6 @@ bool plain_file_name(const std::string& file, const char* extension, std::string
 
 std::string describe(const SystemError& e) {
   return std::string(e.what()) + ": " + std::strerror(e.error_number());
-}
-
-void make_directory(const std::string& path) {
-  if (::mkdir(path.c_str(), 0750) != 0 && errno != EEXIST) {
-    throw SystemError("cannot create " + path + " (journal.directory must be writable by gyrod)", errno);
-  }
 }
 
 // STATE/<sub>/<name>, or for a default name the first of <base>, <base>-2, ... not taken.
@@ -128,9 +123,9 @@ class FrameRecorder::Writer {
 };
 
 std::string FrameRecorder::Writer::directory(const char* sub) {
-  make_directory(owner_.settings_.state_directory);
+  make_directory(owner_.settings_.state_directory, "state directory");
   const std::string dir = owner_.settings_.state_directory + "/" + sub;
-  make_directory(dir);
+  make_directory(dir, std::string(sub) + " directory");
   return dir;
 }
 

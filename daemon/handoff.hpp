@@ -14,30 +14,10 @@
 #include <cstdint>
 #include <optional>
 
-// ThreadSanitizer does not understand the standalone fences moodycamel's queue uses;
-// the library annotates them for TSan only where __has_feature exists (clang, GCC 14+).
-// GCC 12 defines __SANITIZE_THREAD__ instead: give it the same annotations, and
-// silence GCC's -Wtsan note about the fences, which the annotations now cover.
-#if defined(__SANITIZE_THREAD__) && !defined(AE_TSAN_ANNOTATE_RELEASE)
-extern "C" void AnnotateHappensBefore(const char*, int, void*);
-extern "C" void AnnotateHappensAfter(const char*, int, void*);
-namespace gyrod::daemon::detail {
-inline int tsan_fence_token;
-}
-#define AE_TSAN_ANNOTATE_RELEASE() \
-  AnnotateHappensBefore(__FILE__, __LINE__, static_cast<void*>(&::gyrod::daemon::detail::tsan_fence_token))
-#define AE_TSAN_ANNOTATE_ACQUIRE() \
-  AnnotateHappensAfter(__FILE__, __LINE__, static_cast<void*>(&::gyrod::daemon::detail::tsan_fence_token))
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wtsan"
-#include <readerwriterqueue/readerwriterqueue.h>
-#pragma GCC diagnostic pop
-#else
-#include <readerwriterqueue/readerwriterqueue.h>
-#endif
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include "capture/moodycamel_queues.hpp"
 #include "capture/unique_fd.hpp"
 #include "core/error.hpp"
 

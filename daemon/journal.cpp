@@ -16,25 +16,12 @@
 #include "daemon/log.hpp"
 #include "daemon/protocol.hpp"
 #include "daemon/record_serializer.hpp"
+#include "daemon/state_directory.hpp"
 #include "daemon/write_all.hpp"
 
 namespace gyrod::daemon {
 
 namespace {
-
-void make_directory(const std::string& path) {
-  if (::mkdir(path.c_str(), 0750) != 0 && errno != EEXIST) {
-    throw SystemError("creating journal directory " + path +
-                          " (journal.directory; systemd's StateDirectory= makes "
-                          "it)",
-                      errno);
-  }
-}
-
-void sync_directory(const std::string& path) {
-  capture::UniqueFd dir(::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (dir) ::fsync(dir.get());  // makes a new file's directory entry durable
-}
 
 void write_metadata_line(JsonWriter& w, const MeasurementId& id, const MeasurementMetadata& metadata) {
   w.begin_object();
@@ -55,8 +42,8 @@ Journal::Journal(const std::string& state_directory, std::chrono::duration<doubl
       events_(queue_capacity),
       pending_(1 << 16),
       last_sync_(std::chrono::steady_clock::now()) {
-  make_directory(state_directory);
-  make_directory(directory_);
+  make_directory(state_directory, "state directory");
+  make_directory(directory_, "journal directory");
   thread_ = std::thread([this] {
     capture::name_this_thread("gyrod-journal", log::write_capture);
     run();

@@ -17,7 +17,7 @@ namespace gyrod::core::fit {
 
 namespace {
 
-constexpr std::size_t kMinSamples = 16;
+constexpr std::size_t kMinBatchSamples = 16;
 constexpr int kMaxReweightings = 8;
 
 double robust_sigma(std::vector<double> abs_residuals) {
@@ -201,8 +201,8 @@ BatchFitResult fit_batch(std::span<const double> t_s, std::span<const double> u_
   const std::vector<double>& t = in.t;
   const std::vector<double>& u = in.u;
   BatchFitResult out = acquiring_result(in, t_s.size(), FitModel(config.fit_drift, false));
-  if (t.size() < kMinSamples) {
-    set_criterion(out.estimate, "acquiring: %zu valid samples, need at least %zu", t.size(), kMinSamples);
+  if (t.size() < kMinBatchSamples) {
+    set_criterion(out.estimate, "acquiring: %zu valid samples, need at least %zu", t.size(), kMinBatchSamples);
     return out;
   }
   const double dt = median_interval_s(t);

@@ -38,6 +38,11 @@ enum class InputId : std::size_t {
 
 inline constexpr std::size_t kInputCount = static_cast<std::size_t>(InputId::latitude_deg) + 1;
 
+/// The position of an input in InputValues.
+[[nodiscard]] constexpr std::size_t index(InputId id) {
+  return static_cast<std::size_t>(id);
+}
+
 /// One number per input, indexed by InputId.
 template <class T>
 using InputValues = std::array<T, kInputCount>;

@@ -34,13 +34,6 @@ constexpr std::array<OutputInfo, kOutputCount> kOutputs{{
     {"grid_bearing_gon", OutputKind::direction},
 }};
 
-constexpr std::size_t index(InputId id) {
-  return static_cast<std::size_t>(id);
-}
-constexpr std::size_t index(OutputId id) {
-  return static_cast<std::size_t>(id);
-}
-
 // Shifting by whole circles leaves every derivative alone.
 template <class T>
 T wrap_direction(T x) {

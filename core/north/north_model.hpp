@@ -39,6 +39,11 @@ enum class OutputId : std::size_t {
 
 inline constexpr std::size_t kOutputCount = static_cast<std::size_t>(OutputId::grid_bearing_gon) + 1;
 
+/// The position of a result in OutputValues.
+[[nodiscard]] constexpr std::size_t index(OutputId id) {
+  return static_cast<std::size_t>(id);
+}
+
 enum class OutputKind {
   value,       ///< a plain number
   direction,   ///< gon in [0, 400)

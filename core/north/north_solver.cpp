@@ -12,10 +12,6 @@ namespace gyrod::core::north {
 
 namespace {
 
-constexpr std::size_t index(OutputId id) {
-  return static_cast<std::size_t>(id);
-}
-
 double value(const NorthInputs& inputs, InputId id) {
   return inputs.at(id).value;
 }

@@ -13,7 +13,7 @@
 namespace gyrod::config {
 namespace {
 
-std::string read_example() {
+std::string example_text() {
   std::ifstream in(std::string(GYROD_SOURCE_DIR) + "/config/gyrod.toml");
   std::ostringstream text;
   text << in.rdbuf();
@@ -55,7 +55,7 @@ std::string mutate(std::string text, std::mt19937_64& rng) {
 }
 
 TEST(ConfigFuzz, MutationsAreAcceptedOrRejectedCleanly) {
-  const std::string example = read_example();
+  const std::string example = example_text();
   ASSERT_FALSE(example.empty());
   int accepted = 0;
   int rejected = 0;

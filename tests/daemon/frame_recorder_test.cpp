@@ -35,11 +35,11 @@ constexpr std::int64_t kFrameInterval_us = 40'000;  // 25 fps
 constexpr std::int64_t kFirstTimestamp_us = 5'000'123;
 
 // A camera's frame: pseudo-random pixels and header fields that depend on `seq`.
-struct TestFrame {
+struct CameraFrame {
   std::vector<std::uint8_t> payload;
   RawBuffer raw;
 
-  TestFrame(std::int64_t seq, capture::FrameFormat format, std::size_t bytes) : payload(bytes) {
+  CameraFrame(std::int64_t seq, capture::FrameFormat format, std::size_t bytes) : payload(bytes) {
     std::uint64_t x = 0x243F6A8885A308D3ULL + static_cast<std::uint64_t>(seq) * 0x9E3779B97F4A7C15ULL;
     for (auto& b : payload) {
       x ^= x << 13;
@@ -56,9 +56,9 @@ struct TestFrame {
     raw.sequence = seq;
     raw.timestamp_us = kFirstTimestamp_us + seq * kFrameInterval_us;
   }
-  static TestFrame grey(std::int64_t seq, std::uint32_t width_px = 160, std::uint32_t height_px = 120) {
+  static CameraFrame grey(std::int64_t seq, std::uint32_t width_px = 160, std::uint32_t height_px = 120) {
     const capture::FrameFormat f = capture::packed_format(capture::PixelFormat::grey, width_px, height_px);
-    return TestFrame(seq, f, std::size_t{width_px} * height_px);
+    return CameraFrame(seq, f, std::size_t{width_px} * height_px);
   }
 };
 
@@ -156,7 +156,7 @@ ReadBack read_recording(const std::string& path) {
 }
 
 // The file's frame `i` is exactly `f`: header fields and payload, bit for bit.
-void expect_same_frame(const ReadBack& file, std::size_t i, const TestFrame& f) {
+void expect_same_frame(const ReadBack& file, std::size_t i, const CameraFrame& f) {
   ASSERT_LT(i, file.records.size());
   const auto& r = file.records[i];
   EXPECT_EQ(r.fourcc, f.raw.format.fourcc);
@@ -188,22 +188,22 @@ TEST(FrameRecorder, ARecordingReplaysBitForBitAndItsEventAgreesWithTheFile) {
   EXPECT_TRUE(loop.recorder.recording());
   EXPECT_FALSE(loop.recorder.start_recording("other", {}, 4, "x", why));
   EXPECT_FALSE(why.empty());
-  loop.recorder.on_frame(TestFrame::grey(0, 640, 480).raw);  // tapped before the loop heard "started"
+  loop.recorder.on_frame(CameraFrame::grey(0, 640, 480).raw);  // tapped before the loop heard "started"
   const auto started = loop.wait_for(Kind::recording_started);
   ASSERT_TRUE(started.has_value());
   EXPECT_EQ(started->path, state + "/recordings/session.gyrodrec");
   EXPECT_EQ(loop.recorder.recording_path(), started->path);
 
   constexpr std::int64_t kFrames = 40;  // 12 MB: the 32 MiB ring holds them all, none may drop
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   for (std::int64_t seq = 1; seq <= kFrames; ++seq) {
-    frames.push_back(TestFrame::grey(seq, 640, 480));
+    frames.push_back(CameraFrame::grey(seq, 640, 480));
     loop.frame(frames.back().raw);
   }
   loop.recorder.stop_recording(RecordingEnd::stopped, 9, "stop-tag");
   loop.service();
   EXPECT_TRUE(loop.saw(Kind::recording_stopping));
-  loop.frame(TestFrame::grey(kFrames + 1, 640, 480).raw);  // after the stop: not recorded
+  loop.frame(CameraFrame::grey(kFrames + 1, 640, 480).raw);  // after the stop: not recorded
   const auto ended = loop.wait_for(Kind::recording_ended);
   ASSERT_TRUE(ended.has_value());
   EXPECT_FALSE(loop.recorder.recording());
@@ -250,9 +250,9 @@ TEST(FrameRecorder, AFrameLimitStopsTheRecordingByItself) {
   Loop loop(settings_in(dir.path()));
   constexpr std::int64_t kLimit = 12;
   loop.start("limited.gyrodrec", {std::nullopt, kLimit});
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   for (std::int64_t seq = 0; seq < 3 * kLimit; ++seq) {
-    frames.push_back(TestFrame::grey(seq));
+    frames.push_back(CameraFrame::grey(seq));
     loop.frame(frames.back().raw);
     // The frame reaching the limit is the last: the loop hears "stopping" with it.
     EXPECT_EQ(loop.saw(Kind::recording_stopping), seq + 1 >= kLimit) << "frame " << seq;
@@ -272,10 +272,10 @@ TEST(FrameRecorder, ASecondsLimitStopsWithTheFirstFrameThatLongAfterTheFirst) {
   Loop loop(settings_in(dir.path()));
   constexpr double kSeconds = 0.3;
   loop.start("timed", {kSeconds, std::nullopt});
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   std::optional<std::size_t> last;  // the first frame kSeconds after the first
   for (std::int64_t seq = 0; seq < 30; ++seq) {
-    frames.push_back(TestFrame::grey(seq));
+    frames.push_back(CameraFrame::grey(seq));
     if (!last && frames.back().raw.timestamp_us - frames.front().raw.timestamp_us >= std::llround(kSeconds * 1e6)) {
       last = frames.size() - 1;
     }
@@ -305,7 +305,7 @@ TEST(FrameRecorder, ATinyRingDropsFramesAndCountsThemHonestly) {
   Loop loop(std::move(s));
   loop.start("tiny.gyrodrec");
   // MJPEG-like frames of varying size; every 7th is larger than any entry of the ring.
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   std::int64_t too_large = 0;
   constexpr std::int64_t kTapped = 400;
   for (std::int64_t seq = 0; seq < kTapped; ++seq) {
@@ -352,7 +352,7 @@ TEST(FrameRecorder, RefusedWhenTheDirectoryCannotBeCreated) {
   EXPECT_FALSE(loop.recorder.recording());
   EXPECT_FALSE(loop.saw(Kind::recording_started));
   // Frames still flow and nothing is written.
-  for (std::int64_t seq = 0; seq < 5; ++seq) loop.frame(TestFrame::grey(seq).raw);
+  for (std::int64_t seq = 0; seq < 5; ++seq) loop.frame(CameraFrame::grey(seq).raw);
   EXPECT_FALSE(std::filesystem::exists(state));
   // The recorder is not stuck: the next request is taken (and refused the same way).
   ASSERT_TRUE(loop.recorder.start_recording("again", {}, 5, "t2", why)) << why;
@@ -379,8 +379,8 @@ TEST(FrameRecorder, AFormatChangeEndsTheRecordingWithAnError) {
   TempDir dir;
   Loop loop(settings_in(dir.path()));
   loop.start("changing");
-  for (std::int64_t seq = 0; seq < 5; ++seq) loop.frame(TestFrame::grey(seq).raw);
-  loop.frame(TestFrame::grey(5, 320, 240).raw);
+  for (std::int64_t seq = 0; seq < 5; ++seq) loop.frame(CameraFrame::grey(seq).raw);
+  loop.frame(CameraFrame::grey(5, 320, 240).raw);
   const auto ended = loop.wait_for(Kind::recording_ended);
   ASSERT_TRUE(ended.has_value());
   EXPECT_EQ(ended->end, RecordingEnd::error);
@@ -430,11 +430,11 @@ TEST(FrameRecorder, ASnapshotDecodesToTheFrame) {
   std::string why;
   ASSERT_TRUE(loop.recorder.take_snapshot("scale", 6, "snap", why)) << why;
   EXPECT_FALSE(loop.recorder.take_snapshot("second", 6, "snap2", why));
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   std::optional<RecorderEvent> written;
   // Frames keep coming (every 5 ms) until the recorder says which one it wrote.
   for (std::int64_t seq = 0; seq < 400 && !written; ++seq) {
-    frames.push_back(TestFrame::grey(seq, 96, 64));
+    frames.push_back(CameraFrame::grey(seq, 96, 64));
     loop.frame(frames.back().raw);
     written = loop.wait_for(Kind::snapshot_written, 5ms);
   }
@@ -474,7 +474,7 @@ TEST(FrameRecorder, ASnapshotWithoutFramesTimesOutWithAMessage) {
   EXPECT_NE(failed->message.find("no frame came"), std::string::npos) << failed->message;
   EXPECT_FALSE(std::filesystem::exists(dir / "snapshots/nothing.pgm"));
   // A frame now is not written for the abandoned request; a new request is taken.
-  loop.frame(TestFrame::grey(1).raw);
+  loop.frame(CameraFrame::grey(1).raw);
   EXPECT_FALSE(loop.wait_for(Kind::snapshot_written, 100ms).has_value());
   EXPECT_FALSE(std::filesystem::exists(dir / "snapshots/nothing.pgm"));
   EXPECT_TRUE(loop.recorder.take_snapshot("next", 2, "s2", why)) << why;
@@ -487,7 +487,7 @@ TEST(FrameRecorder, ASnapshotOfAnUndecodableFrameFailsWithAMessage) {
   ASSERT_TRUE(loop.recorder.take_snapshot("broken", 2, "s", why)) << why;
   std::optional<RecorderEvent> failed;
   for (std::int64_t seq = 0; seq < 400 && !failed; ++seq) {
-    loop.frame(TestFrame(seq, mjpeg_format(), 5000).raw);  // random bytes: no JPEG
+    loop.frame(CameraFrame(seq, mjpeg_format(), 5000).raw);  // random bytes: no JPEG
     failed = loop.wait_for(Kind::snapshot_failed, 5ms);
   }
   ASSERT_TRUE(failed.has_value());
@@ -500,9 +500,9 @@ TEST(FrameRecorder, FinishMidRecordingLeavesAReadableFile) {
   TempDir dir;
   Loop loop(settings_in(dir.path()));
   loop.start("interrupted");
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   for (std::int64_t seq = 0; seq < 20; ++seq) {
-    frames.push_back(TestFrame::grey(seq));
+    frames.push_back(CameraFrame::grey(seq));
     loop.frame(frames.back().raw);
   }
   std::vector<RecorderEvent> finished;
@@ -522,13 +522,13 @@ TEST(FrameRecorder, FinishMidRecordingLeavesAReadableFile) {
 // handed over is in the file, which reads back cleanly.
 TEST(FrameRecorder, DestructionMidRecordingLeavesAReadableFile) {
   TempDir dir;
-  std::vector<TestFrame> frames;
+  std::vector<CameraFrame> frames;
   std::string path;
   {
     Loop loop(settings_in(dir.path()));
     path = loop.start("abandoned");
     for (std::int64_t seq = 0; seq < 30; ++seq) {
-      frames.push_back(TestFrame::grey(seq, 640, 480));
+      frames.push_back(CameraFrame::grey(seq, 640, 480));
       loop.recorder.on_frame(frames.back().raw);  // no events polled: gone at once
     }
   }
@@ -545,7 +545,7 @@ TEST(FrameRecorder, DefaultNamesDoNotCollide) {
   std::vector<std::string> paths;
   for (int k = 0; k < 3; ++k) {
     paths.push_back(loop.start(""));
-    loop.frame(TestFrame::grey(k).raw);
+    loop.frame(CameraFrame::grey(k).raw);
     loop.recorder.stop_recording(RecordingEnd::stopped);
     const auto ended = loop.wait_for(Kind::recording_ended);
     ASSERT_TRUE(ended.has_value());

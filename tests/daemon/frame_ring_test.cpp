@@ -29,11 +29,11 @@ void fill_payload(std::vector<std::uint8_t>& bytes, std::int64_t seq) {
 }
 
 // A frame whose every header field differs from frame to frame.
-struct TestFrame {
+struct RingFrame {
   std::vector<std::uint8_t> payload;
   RawBuffer raw;
 
-  TestFrame(std::int64_t seq, std::size_t bytes) : payload(bytes) {
+  RingFrame(std::int64_t seq, std::size_t bytes) : payload(bytes) {
     fill_payload(payload, seq);
     const auto s = static_cast<std::uint32_t>(seq);
     raw.format.pixel_format = seq % 2 == 0 ? capture::PixelFormat::grey : capture::PixelFormat::mjpeg;
@@ -84,7 +84,7 @@ void expect_entry(const FrameRing::Entry& e, const FrameRing::Tag& tag, const Ra
 void pop_expecting(FrameRing& ring, std::int64_t seq, std::size_t bytes) {
   FrameRing::Entry e;
   ASSERT_TRUE(ring.peek(e)) << "frame " << seq << " missing";
-  const TestFrame f(seq, bytes);
+  const RingFrame f(seq, bytes);
   expect_entry(e, tag_of(seq), f.raw);
   ring.pop();
 }
@@ -116,7 +116,7 @@ TEST(FrameRing, EntriesRoundTripWithTagsAndHeaders) {
   EXPECT_TRUE(ring.empty());
   const std::vector<std::size_t> sizes = {0, 1, 7, 8, 9, 1000, 4096, 20000};
   for (std::size_t i = 0; i < sizes.size(); ++i) {
-    const TestFrame f(static_cast<std::int64_t>(i), sizes[i]);
+    const RingFrame f(static_cast<std::int64_t>(i), sizes[i]);
     ASSERT_TRUE(ring.try_push(tag_of(static_cast<std::int64_t>(i)), f.raw)) << "size " << sizes[i];
     EXPECT_FALSE(ring.empty());
   }
@@ -128,8 +128,8 @@ TEST(FrameRing, EntriesRoundTripWithTagsAndHeaders) {
 
 TEST(FrameRing, PeekWithoutPopReturnsTheSameEntry) {
   FrameRing ring(16 * 1024);
-  const TestFrame a(1, 100);
-  const TestFrame b(2, 200);
+  const RingFrame a(1, 100);
+  const RingFrame b(2, 200);
   ASSERT_TRUE(ring.try_push(tag_of(1), a.raw));
   ASSERT_TRUE(ring.try_push(tag_of(2), b.raw));
   FrameRing::Entry first;
@@ -147,7 +147,7 @@ TEST(FrameRing, FifoUntilFullThenRefusesWithoutWriting) {
   constexpr std::size_t kBytes = 3000;
   std::int64_t pushed = 0;
   while (true) {
-    const TestFrame f(pushed, kBytes);
+    const RingFrame f(pushed, kBytes);
     if (!ring.try_push(tag_of(pushed), f.raw)) break;
     ++pushed;
     ASSERT_LT(pushed, 100) << "a 16 KiB ring never filled";
@@ -156,13 +156,13 @@ TEST(FrameRing, FifoUntilFullThenRefusesWithoutWriting) {
   EXPECT_LE(static_cast<std::size_t>(pushed) * kBytes, ring.capacity_bytes());
   // Refused again and again: nothing of those frames may appear or damage the others.
   for (std::int64_t k = 0; k < 5; ++k) {
-    const TestFrame f(1000 + k, kBytes);
+    const RingFrame f(1000 + k, kBytes);
     EXPECT_FALSE(ring.try_push(tag_of(1000 + k), f.raw));
   }
   // Room for one more after one pop, and the order holds across it.
   pop_expecting(ring, 0, kBytes);
   {
-    const TestFrame f(pushed, kBytes);
+    const RingFrame f(pushed, kBytes);
     EXPECT_TRUE(ring.try_push(tag_of(pushed), f.raw));
     ++pushed;
   }
@@ -175,15 +175,15 @@ TEST(FrameRing, RefusesAPayloadLargerThanMaxEvenWhenEmpty) {
   const std::size_t max = ring.max_payload_bytes();
   ASSERT_GT(max, 0u);
   EXPECT_LE(max, ring.capacity_bytes() / 2);
-  const TestFrame too_big(1, max + 1);
+  const RingFrame too_big(1, max + 1);
   EXPECT_FALSE(ring.try_push(tag_of(1), too_big.raw));
   EXPECT_TRUE(ring.empty());
-  const TestFrame much_too_big(2, 2 * ring.capacity_bytes());
+  const RingFrame much_too_big(2, 2 * ring.capacity_bytes());
   EXPECT_FALSE(ring.try_push(tag_of(2), much_too_big.raw));
   EXPECT_TRUE(ring.empty());
   // Two of the largest always fit.
-  const TestFrame a(3, max);
-  const TestFrame b(4, max);
+  const RingFrame a(3, max);
+  const RingFrame b(4, max);
   EXPECT_TRUE(ring.try_push(tag_of(3), a.raw));
   EXPECT_TRUE(ring.try_push(tag_of(4), b.raw));
   pop_expecting(ring, 3, max);
@@ -195,7 +195,7 @@ TEST(FrameRing, CapacityIsRoundedUpToPages) {
   const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
   EXPECT_EQ(ring.capacity_bytes() % page, 0u);
   EXPECT_GE(ring.capacity_bytes(), page);
-  const TestFrame f(1, ring.max_payload_bytes());
+  const RingFrame f(1, ring.max_payload_bytes());
   EXPECT_TRUE(ring.try_push(tag_of(1), f.raw));
   pop_expecting(ring, 1, ring.max_payload_bytes());
 }
@@ -206,10 +206,10 @@ TEST(FrameRing, AnEmptyRingTakesTheLargestPayloadAtEveryPosition) {
   FrameRing ring(16 * 1024);
   const std::size_t max = ring.max_payload_bytes();
   for (std::int64_t step = 0; step < 64; ++step) {
-    const TestFrame small(step, static_cast<std::size_t>(step) * 61 % 997);
+    const RingFrame small(step, static_cast<std::size_t>(step) * 61 % 997);
     ASSERT_TRUE(ring.try_push(tag_of(step), small.raw));
     pop_expecting(ring, step, small.payload.size());
-    const TestFrame big(1000 + step, max);
+    const RingFrame big(1000 + step, max);
     ASSERT_TRUE(ring.try_push(tag_of(1000 + step), big.raw)) << "step " << step;
     pop_expecting(ring, 1000 + step, max);
   }
@@ -244,7 +244,7 @@ TEST(FrameRing, AnEntryThatWouldCrossTheEndStartsOverAtTheBeginning) {
     const std::uint8_t* last = nullptr;
     // Keep the ring as full as it goes, popping one entry whenever it refuses.
     while (next_pop < static_cast<std::int64_t>(4 * kCapacity / (size + header)) + 8) {
-      const TestFrame f(next_push, size);
+      const RingFrame f(next_push, size);
       if (ring.try_push(tag_of(next_push), f.raw)) {
         ++next_push;
         continue;
@@ -260,7 +260,7 @@ TEST(FrameRing, AnEntryThatWouldCrossTheEndStartsOverAtTheBeginning) {
         EXPECT_EQ(at, begin + header) << "after a wrap the entry starts at the ring's beginning";
       }
       last = at;
-      const TestFrame want(next_pop, size);
+      const RingFrame want(next_pop, size);
       expect_entry(e, tag_of(next_pop), want.raw);
       ring.pop();
       ++next_pop;
@@ -278,7 +278,7 @@ TEST(FrameRing, DiscardWhenEmptyKeepsTheRingUsable) {
   for (int round = 0; round < 6; ++round) {
     // Leave head and tail somewhere else each round, then discard an empty ring.
     for (int k = 0; k <= round; ++k) {
-      const TestFrame f(seq, 2500 + 300 * static_cast<std::size_t>(round));
+      const RingFrame f(seq, 2500 + 300 * static_cast<std::size_t>(round));
       ASSERT_TRUE(ring.try_push(tag_of(seq), f.raw));
       pop_expecting(ring, seq, f.payload.size());
       ++seq;
@@ -290,7 +290,7 @@ TEST(FrameRing, DiscardWhenEmptyKeepsTheRingUsable) {
     EXPECT_FALSE(ring.peek(e));
     const std::int64_t first = seq;
     while (true) {
-      const TestFrame f(seq, 1777);
+      const RingFrame f(seq, 1777);
       if (!ring.try_push(tag_of(seq), f.raw)) break;
       ++seq;
     }
@@ -317,8 +317,8 @@ TEST(FrameRing, PrefaultMakesEveryPageResidentAndKeepsTheEntries) {
   ring.discard();
   EXPECT_LT(resident(), pages / 2);
   // Not empty: nothing is written, the entries stay as they were.
-  const TestFrame a(1, 5000);
-  const TestFrame b(2, 70000);
+  const RingFrame a(1, 5000);
+  const RingFrame b(2, 70000);
   ASSERT_TRUE(ring.try_push(tag_of(1), a.raw));
   ASSERT_TRUE(ring.try_push(tag_of(2), b.raw));
   EXPECT_FALSE(ring.prefault());
@@ -330,7 +330,7 @@ TEST(FrameRing, PrefaultMakesEveryPageResidentAndKeepsTheEntries) {
   EXPECT_TRUE(ring.prefault());
   EXPECT_EQ(resident(), pages);
   for (std::int64_t seq = 3; seq < 9; ++seq) {
-    const TestFrame f(seq, 30000);
+    const RingFrame f(seq, 30000);
     ASSERT_TRUE(ring.try_push(tag_of(seq), f.raw));
   }
   for (std::int64_t seq = 3; seq < 9; ++seq) pop_expecting(ring, seq, 30000);
@@ -354,7 +354,7 @@ TEST(FrameRing, TwoThreadsEveryAcceptedFrameArrivesIntact) {
   std::int64_t refused = 0;
   std::thread producer([&] {
     for (std::int64_t seq = 0; seq < kFrames; ++seq) {
-      TestFrame f(seq, size_of(seq));
+      RingFrame f(seq, size_of(seq));
       if (!ring.try_push(tag_of(seq), f.raw)) {
         ++refused;
         std::this_thread::yield();
