@@ -52,11 +52,17 @@ struct SimConfig {
   bool operator==(const SimConfig&) const = default;
 };
 
-/// x_px = zero_px + sign * px_per_incr * u_incr (NOTES.md, section 3.1).
+/// The gyro scale in the image (docs/readout.md). mode "ticks": through the ticks seen in
+/// every frame, labelled by zero_px (the zero tick is the one nearest it), sign and the
+/// nominal px_per_incr; "linear": x_px = zero_px + sign * px_per_incr * u_incr (NOTES.md,
+/// section 3.1).
 struct ScaleConfig {
   double zero_px = 320.0;
   double px_per_incr = 15.625;
   int sign = +1;
+  std::string mode = "ticks";  ///< "ticks" | "linear"
+  /// Image rows [y0, y1) where every tick shows; absent: found in each measurement's first frame.
+  std::optional<std::array<int, 2>> tick_rows;
   /// Correct readings by the camera shift the tick comb shows (off: only flag it).
   bool compensate_camera_shift = false;
 

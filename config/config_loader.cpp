@@ -73,7 +73,30 @@ void read_sim(TomlSection s, Config& c) {
   s.finish();
 }
 
+// An image-row range [y0, y1): two integers, 0 <= y0 < y1.
+void read_row_range(TomlSection& s, std::string_view key, std::string_view what,
+                    std::optional<std::array<int, 2>>& out) {
+  const toml::node* n = s.node(key);
+  if (n == nullptr) return;
+  const auto* array = n->as_array();
+  const auto* first = array != nullptr && array->size() == 2 ? array->get_as<std::int64_t>(0) : nullptr;
+  const auto* second = array != nullptr && array->size() == 2 ? array->get_as<std::int64_t>(1) : nullptr;
+  if (first == nullptr || second == nullptr) {
+    s.problem(key, describe_value(*n) + " is not a row range; expected two integers [y0, y1], e.g. [240, 330]");
+    return;
+  }
+  const std::int64_t y0 = first->get();
+  const std::int64_t y1 = second->get();
+  if (y0 < 0 || y1 <= y0 || y1 > 100000) {
+    s.problem(key, describe_value(*n) + ": expected 0 <= y0 < y1 (image rows [y0, y1) " + std::string(what) + ")");
+    return;
+  }
+  out = std::array<int, 2>{static_cast<int>(y0), static_cast<int>(y1)};
+}
+
 void read_scale(TomlSection s, Config& c) {
+  if (auto i = s.choice("mode", {"ticks", "linear"})) c.scale.mode = *i == 0 ? "ticks" : "linear";
+  read_row_range(s, "tick_rows", "where every tick shows", c.scale.tick_rows);
   s.number("zero_px", c.scale.zero_px, {-1e6, 1e6}, "image column of scale zero, px");
   s.number("px_per_incr", c.scale.px_per_incr, {0.0, 1e4, true}, "pixels per scale increment, e.g. 15.625");
   std::int64_t sign = c.scale.sign;
@@ -88,22 +111,9 @@ void read_scale(TomlSection s, Config& c) {
 }
 
 void read_pointer(TomlSection s, Config& c) {
-  if (const toml::node* n = s.node("rows")) {
-    const auto* array = n->as_array();
-    const auto* first = array != nullptr && array->size() == 2 ? array->get_as<std::int64_t>(0) : nullptr;
-    const auto* second = array != nullptr && array->size() == 2 ? array->get_as<std::int64_t>(1) : nullptr;
-    if (first == nullptr || second == nullptr) {
-      s.problem("rows", describe_value(*n) + " is not a row range; expected two integers [y0, y1], e.g. [240, 330]");
-    } else {
-      const std::int64_t y0 = first->get();
-      const std::int64_t y1 = second->get();
-      if (y0 < 0 || y1 <= y0 || y1 > 100000) {
-        s.problem("rows", describe_value(*n) + ": expected 0 <= y0 < y1 (image rows [y0, y1) crossing the pointer)");
-      } else {
-        c.pointer.rows = {static_cast<int>(y0), static_cast<int>(y1)};
-      }
-    }
-  }
+  std::optional<std::array<int, 2>> rows;
+  read_row_range(s, "rows", "crossing the pointer", rows);
+  if (rows) c.pointer.rows = *rows;
   if (auto i = s.choice("polarity", {"dark", "bright"})) {
     c.pointer.polarity = *i == 0 ? PointerConfig::Polarity::dark : PointerConfig::Polarity::bright;
   }

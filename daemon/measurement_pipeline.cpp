@@ -161,6 +161,10 @@ StepResult MeasurementPipeline::next(std::chrono::milliseconds timeout, Pipeline
 void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord& record) {
   readout_.process(frame.grey(), reading_);
   record.camera_shift_px = finite(reading_.camera_shift_px);
+  record.scale = core::readout::name(reading_.scale_mode);
+  if (readout_.config().scale.mode == core::readout::ScaleMode::ticks) {
+    record.scale_reason = readout_.tick_scale().reason();
+  }
   if (reading_.ok()) {
     record.position_incr = reading_.position_incr;
     record.position_px = reading_.position_px;

@@ -102,6 +102,8 @@ core::readout::ReadoutConfig readout_config(const config::Config& config) {
   r.tuning.min_contrast_dn = config.pointer.min_contrast_dn;
   r.tuning.tick_masking = core::readout::parse_tick_masking(config.pointer.tick_masking, "pointer.tick_masking");
   r.shift.compensate = config.scale.compensate_camera_shift;
+  r.scale.mode = core::readout::parse_scale_mode(config.scale.mode, "scale.mode");
+  if (config.scale.tick_rows) r.shift.tick_rows = {(*config.scale.tick_rows)[0], (*config.scale.tick_rows)[1]};
   core::readout::validate(r);
   return r;
 }

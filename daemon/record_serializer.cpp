@@ -40,6 +40,8 @@ void write_frame(JsonWriter& w, const FrameRecord& frame) {
   w.field("position_px", frame.position_px);
   w.field("position_sigma", frame.position_sigma_incr);
   w.field("camera_shift_px", frame.camera_shift_px);
+  if (!frame.scale.empty()) w.field("scale", frame.scale);
+  if (!frame.scale_reason.empty()) w.field("scale_reason", frame.scale_reason);
   if (!frame.reason.empty()) w.field("reason", frame.reason);
   if (!frame.measurement.empty()) w.field("measurement", frame.measurement.view());
   if (frame.frames_lost) w.field("frames_lost", *frame.frames_lost);
@@ -137,6 +139,9 @@ void write_status(JsonWriter& w, const StatusRecord& status, std::string_view ta
     w.field("t", f.t_s);
     w.field("position", f.position_incr);
     w.field("position_px", f.position_px);
+    w.field("camera_shift_px", f.camera_shift_px);
+    if (!f.scale.empty()) w.field("scale", f.scale);
+    if (!f.scale_reason.empty()) w.field("scale_reason", f.scale_reason);
     if (!f.reason.empty()) w.field("reason", f.reason);
     write_fit_members(w, f.fit);
   } else {

@@ -8,7 +8,9 @@ target_sources(gyrod_core PRIVATE
   line_search.cpp
   learned_background.cpp
   tick_comb.cpp
-  camera_shift_monitor.cpp
+  tick_finder.cpp
+  tick_geometry.cpp
+  tick_scale.cpp
   pointer_readout.cpp
   line_position_bound.cpp
   scale_calibration.cpp

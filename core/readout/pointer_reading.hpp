@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "core/readout/readout_config.hpp"
 #include "core/readout/readout_status.hpp"
 
 namespace gyrod::core::readout {
@@ -39,10 +40,13 @@ struct PointerReading {
   int iterations = 0;                  ///< Levenberg-Marquardt iterations
   FitGround ground = FitGround::none;  ///< what the fit took as the ground under the pointer
 
-  // Camera-shift monitor (NaN until it has measured; see ShiftMonitorConfig).
-  double camera_shift_px = kNaN;   ///< tick comb's shift since the first check of this measurement
+  // The scale and the ticks (NaN until measured; see tick_scale.hpp).
+  ScaleMode scale_mode = ScaleMode::linear;  ///< how position_incr was converted in this frame
+  double scale_sigma_incr = kNaN;  ///< systematic sigma of position_incr from the scale map (does not average down)
+  double camera_shift_px = kNaN;   ///< the display's shift in the image since this measurement's first frames
+  double camera_shift_sigma_px = kNaN;
   bool camera_moved = false;       ///< |camera_shift_px| above the threshold
-  bool shift_compensated = false;  ///< position_incr corrected by camera_shift_px
+  bool shift_compensated = false;  ///< position_incr follows camera_shift_px (ticks mode, or linear with compensate)
 
   [[nodiscard]] bool ok() const { return status == ReadoutStatus::ok; }
 };

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
+#include "core/readout/scale_calibration.hpp"
+
 namespace gyrod::core::readout {
 
 namespace {
@@ -38,8 +41,20 @@ PointerReadout::PointerReadout(const ReadoutConfig& config) : config_(config) {
   search_.set_template(sigma_px_);
 }
 
-const CameraShift& PointerReadout::camera_shift() const {
-  return monitor_ ? monitor_->last() : no_shift_;
+double PointerReadout::current_shift_px() const {
+  const double s = tick_scale_.shift_px();
+  return std::isfinite(s) ? s : 0.0;
+}
+
+bool PointerReadout::ticks_convert() const {
+  const TickScaleState s = tick_scale_.state();
+  return config_.scale.mode == ScaleMode::ticks && (s == TickScaleState::learning || s == TickScaleState::ready);
+}
+
+double PointerReadout::scale_sigma_incr(double position_incr) const {
+  if (!ticks_convert()) return 0.0;
+  if (!tick_scale_.ready() || !std::isfinite(position_incr)) return PointerReading::kNaN;
+  return tick_scale_.map_sigma_incr(config_.scale.sign * position_incr);
 }
 
 void PointerReadout::reset() {
@@ -51,19 +66,19 @@ void PointerReadout::reset() {
   masking_active_ = false;
   mask_shift_px_ = 0.0;
   frames_ = 0;
-  last_check_frame_ = -1;
   noise_variance_.fill(0.0);
   noise_frames_.fill(0);
   temporal_variance_ = 0.0;
   temporal_frames_ = 0;
   free_rows_ = {};
-  monitor_.reset();
+  tick_rows_ = {};
+  tick_scale_ = TickScale{};
   forget_background();
 }
 
 void PointerReadout::forget_background() {
   background_.forget();
-  background_shift_px_ = std::isfinite(camera_shift().shift_px) ? camera_shift().shift_px : 0.0;
+  background_shift_px_ = current_shift_px();
 }
 
 int PointerReadout::background_exclusion_px() const {
@@ -134,12 +149,28 @@ void PointerReadout::warm_up(int width, int height) {
   row_scratch_.assign(n, 0.0);
   background_.reserve(width);
   comb_.configure(config_.scale.px_per_incr, width);
-  if (config_.shift.enabled) {
-    // Tick rows from the config, or else the pointer rows (used once they show ticks).
-    const PixelRange rows = config_.shift.tick_rows.empty() ? config_.pointer_rows : config_.shift.tick_rows;
-    monitor_ = std::make_unique<CameraShiftMonitor>(config_.scale, rows, config_.polarity, config_.shift.threshold_px);
-    monitor_->reserve(width);
+  tick_usable_.assign(n, 1);
+}
+
+void PointerReadout::resolve_tick_rows(const cv::Mat& frame) {
+  if (config_.scale.mode == ScaleMode::linear && !config_.shift.enabled) return;
+  tick_rows_ = config_.shift.tick_rows;
+  if (tick_rows_.empty()) {
+    // The rows where every tick shows, found in the measurement's first frame (the
+    // pointer rows themselves if they show the ticks).
+    try {
+      tick_rows_ = find_tick_rows(frame, 0.6 * config_.scale.px_per_incr, 1.6 * config_.scale.px_per_incr);
+    } catch (const InputError&) {
+      tick_rows_ = {};  // a frame too small to search: no ticks, the scale stays linear
+    }
   }
+  TickScaleSetup setup;
+  setup.scale = config_.scale;
+  setup.tick_rows = tick_rows_;
+  setup.pointer_rows = config_.pointer_rows;
+  setup.polarity = config_.polarity;
+  setup.reference_frames = config_.shift.reference_frames;
+  tick_scale_.configure(setup, width_, height_);
 }
 
 bool PointerReadout::check_frame(const cv::Mat& frame, PointerReading& out) {
@@ -161,6 +192,7 @@ bool PointerReadout::check_frame(const cv::Mat& frame, PointerReading& out) {
       return false;
     }
     warm_up(frame.cols, frame.rows);
+    resolve_tick_rows(frame);
   } else if (frame.cols != width_ || frame.rows != height_) {
     out.status = ReadoutStatus::wrong_size;
     return false;
@@ -198,17 +230,43 @@ void PointerReadout::process(const cv::Mat& frame, PointerReading& out) {
   } else {
     tracking_ = false;
   }
-  run_shift_monitor(frame, out);
+  update_ticks(frame, out);
   if (out.ok()) {
+    convert(out);
+  }
+}
+
+void PointerReadout::convert(PointerReading& out) const {
+  if (!ticks_convert()) {
+    // The fixed linear scale (NOTES.md, section 3.1), optionally moved with the ticks.
+    out.scale_mode = ScaleMode::linear;
     double x = out.position_px;
-    const CameraShift& shift = camera_shift();
-    if (config_.shift.compensate && std::isfinite(shift.shift_px)) {
-      x -= shift.shift_px;
+    if (config_.shift.compensate && std::isfinite(out.camera_shift_px)) {
+      x -= out.camera_shift_px;
       out.shift_compensated = true;
     }
     out.position_incr = config_.scale.to_incr(x);
     out.sigma_incr = out.sigma_px / config_.scale.px_per_incr;
+    out.scale_sigma_incr = 0.0;
+    return;
   }
+  out.scale_mode = ScaleMode::ticks;
+  const double j = tick_scale_.label_at(out.position_px);
+  const double pitch = tick_scale_.local_pitch_px(j);
+  if (!std::isfinite(j) || !(std::abs(pitch) > 0.0)) {
+    // The pointer was found, but this frame's ticks cannot place it (learning, or they
+    // do not match their reference): no number rather than one on another scale.
+    out.status = ReadoutStatus::no_scale;
+    out.candidate_px = out.position_px;
+    out.position_px = out.position_incr = out.sigma_px = out.sigma_incr = PointerReading::kNaN;
+    return;
+  }
+  out.position_incr = config_.scale.sign * j;
+  // The shift's own noise is this frame's too: it adds to the pointer's.
+  const double shift_px = tick_scale_.shift_gain(j) * tick_scale_.shift_sigma_px();
+  out.sigma_incr = std::hypot(out.sigma_px, std::isfinite(shift_px) ? shift_px : 0.0) / std::abs(pitch);
+  out.scale_sigma_incr = tick_scale_.map_sigma_incr(j);
+  out.shift_compensated = true;
 }
 
 bool PointerReadout::track(const cv::Mat& frame, PointerReading& out) {
@@ -291,7 +349,7 @@ void PointerReadout::acquire(const cv::Mat& frame, PointerReading& out) {
       masking_active_ = true;
       // Where the band shows the ticks; the configured scale if it does not.
       tick_offset_px_ = seen ? comb.offset_px : config_.scale.zero_px;
-      mask_shift_px_ = std::isfinite(camera_shift().shift_px) ? camera_shift().shift_px : 0.0;
+      mask_shift_px_ = current_shift_px();
       rebuild_use(true, tick_offset_px_);
       found = search_.scan(mean, use_, valid_, valid_, config_.polarity, t.min_match_score);
       // Rows of the band without ticks give a clean cold start (before the background is learned).
@@ -467,31 +525,37 @@ void PointerReadout::learn_width(double width_px) {
   }
 }
 
-void PointerReadout::run_shift_monitor(const cv::Mat& frame, PointerReading& out) {
-  if (!monitor_) {
+void PointerReadout::update_ticks(const cv::Mat& frame, PointerReading& out) {
+  if (tick_scale_.state() == TickScaleState::off || tick_scale_.state() == TickScaleState::failed) {
     return;
   }
-  // Only with ticks in view: configured tick rows, or pointer rows that show them.
-  const bool rows_known = !config_.shift.tick_rows.empty() || masking_active_;
-  const bool due = last_check_frame_ < 0 || frames_ - last_check_frame_ >= config_.shift.interval_frames;
-  if (rows_known && due && out.ok()) {
-    const int reach = fit_half_width() + 1;
-    const auto x = static_cast<int>(std::lround(out.position_px));
-    const CameraShift& shift = monitor_->update(frame, {x - reach, x + reach + 1});
-    last_check_frame_ = frames_;
-    // Keep the tick mask on the ticks if the camera moved; learn the background anew.
-    if (masking_active_ && shift.valid && std::abs(shift.shift_px - mask_shift_px_) > 0.25) {
-      tick_offset_px_ += shift.shift_px - mask_shift_px_;
-      mask_shift_px_ = shift.shift_px;
-      rebuild_use(true, tick_offset_px_);
-    }
-    if (shift.valid && std::abs(shift.shift_px - background_shift_px_) > kBackgroundShiftTolerancePx) {
-      forget_background();
-    }
+  // Where the pointer crosses the tick rows, its columns are not ticks.
+  const bool overlap = tick_rows_.begin < config_.pointer_rows.end && config_.pointer_rows.begin < tick_rows_.end;
+  const double pointer_px = out.ok() ? out.position_px : out.candidate_px;
+  PixelRange covered{};
+  if (overlap && std::isfinite(pointer_px)) {
+    const int reach = fit_half_width() + 2;
+    const auto x = static_cast<int>(std::lround(pointer_px));
+    covered = intersect({x - reach, x + reach + 1}, {0, width_});
+    std::fill(tick_usable_.begin() + covered.begin, tick_usable_.begin() + covered.end, static_cast<std::uint8_t>(0));
   }
-  const CameraShift& shift = monitor_->last();
-  out.camera_shift_px = shift.shift_px;
-  out.camera_moved = shift.moved;
+  tick_scale_.update(frame, tick_usable_);
+  std::fill(tick_usable_.begin() + covered.begin, tick_usable_.begin() + covered.end, static_cast<std::uint8_t>(1));
+
+  const double shift = tick_scale_.shift_px();
+  out.camera_shift_px = shift;
+  out.camera_shift_sigma_px = tick_scale_.shift_sigma_px();
+  out.camera_moved = std::isfinite(shift) && std::abs(shift) > config_.shift.threshold_px;
+  if (!std::isfinite(shift)) return;
+  // Keep the tick mask on the ticks if the camera moved; learn the background anew.
+  if (masking_active_ && std::abs(shift - mask_shift_px_) > 0.25) {
+    tick_offset_px_ += shift - mask_shift_px_;
+    mask_shift_px_ = shift;
+    rebuild_use(true, tick_offset_px_);
+  }
+  if (std::abs(shift - background_shift_px_) > kBackgroundShiftTolerancePx) {
+    forget_background();
+  }
 }
 
 }  // namespace gyrod::core::readout

@@ -15,19 +15,18 @@
 //      on and divided out of the fit; until a window's columns are all learned, the
 //      tick columns are masked instead.
 //   4. Confidence checks; a frame that fails them yields a reason, never a number.
-//   5. Every shift.interval_frames frames, the camera-shift monitor.
+//   5. The tick scale (tick_scale.hpp): the ticks in every frame give the display's
+//      shift and, in ticks mode, the map from the pointer's column to increments.
 //
 // Real-time: after the first frame (which sizes every buffer) process() allocates
 // nothing and its work is bounded (at most one tracking attempt and one full search).
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
 
-#include "core/readout/camera_shift_monitor.hpp"
 #include "core/readout/column_profile.hpp"
 #include "core/readout/learned_background.hpp"
 #include "core/readout/line_fit.hpp"
@@ -35,6 +34,7 @@
 #include "core/readout/pointer_reading.hpp"
 #include "core/readout/readout_config.hpp"
 #include "core/readout/tick_comb.hpp"
+#include "core/readout/tick_scale.hpp"
 
 namespace gyrod::core::readout {
 
@@ -59,8 +59,15 @@ class PointerReadout {
   [[nodiscard]] bool tracking() const { return tracking_; }
   [[nodiscard]] bool tick_masking_active() const { return masking_active_; }
   [[nodiscard]] double learned_sigma_px() const { return sigma_px_; }
-  /// The camera-shift monitor's latest state (not valid when no tick rows are known).
-  [[nodiscard]] const CameraShift& camera_shift() const;
+  /// The ticks: their reference, the map and the display's shift (state off when the
+  /// ticks are not watched).
+  [[nodiscard]] const TickScale& tick_scale() const { return tick_scale_; }
+  /// The tick rows in use (configured, or found in the measurement's first frame; empty: none).
+  [[nodiscard]] PixelRange tick_rows() const { return tick_rows_; }
+  /// The systematic sigma (increments) of a position read at `position_incr`: the scale
+  /// map's own uncertainty; 0 in linear mode (a fixed scale is exact by definition), NaN
+  /// while the tick scale is not ready.
+  [[nodiscard]] double scale_sigma_incr(double position_incr) const;
 
  private:
   bool check_frame(const cv::Mat& frame, PointerReading& out);
@@ -72,7 +79,11 @@ class PointerReadout {
   void fill_from_fit(const LineFitResult& fit, PointerReading& out);
   void judge(PointerReading& out, const LineFitResult& fit) const;
   void learn_width(double width_px);
-  void run_shift_monitor(const cv::Mat& frame, PointerReading& out);
+  void resolve_tick_rows(const cv::Mat& frame);
+  void update_ticks(const cv::Mat& frame, PointerReading& out);
+  void convert(PointerReading& out) const;
+  [[nodiscard]] double current_shift_px() const;
+  [[nodiscard]] bool ticks_convert() const;
   void learn_background(double pointer_px);
   void forget_background();
   [[nodiscard]] bool learning_background() const;
@@ -119,10 +130,10 @@ class PointerReadout {
   ColumnProfile free_profile_;
   std::vector<double> row_scratch_;
 
-  std::unique_ptr<CameraShiftMonitor> monitor_;
+  TickScale tick_scale_;
+  PixelRange tick_rows_{};
+  std::vector<std::uint8_t> tick_usable_;  // per column: 0 where the pointer covers the tick rows
   std::int64_t frames_ = 0;
-  std::int64_t last_check_frame_ = -1;
-  CameraShift no_shift_;
 };
 
 }  // namespace gyrod::core::readout

@@ -36,6 +36,22 @@ std::string_view name(Polarity polarity) {
   return polarity == Polarity::dark ? "dark" : "bright";
 }
 
+ScaleMode parse_scale_mode(std::string_view text, std::string_view key) {
+  if (text == "ticks") {
+    return ScaleMode::ticks;
+  }
+  if (text == "linear") {
+    return ScaleMode::linear;
+  }
+  throw InputError(std::string(key) + " = '" + std::string(text) +
+                   "': use \"ticks\" (through the ticks seen in every frame) or \"linear\" (the fixed zero_px and "
+                   "px_per_incr)");
+}
+
+std::string_view name(ScaleMode mode) {
+  return mode == ScaleMode::ticks ? "ticks" : "linear";
+}
+
 TickMasking parse_tick_masking(std::string_view text, std::string_view key) {
   if (text == "auto") {
     return TickMasking::automatic;
@@ -118,6 +134,8 @@ void validate(const ReadoutConfig& c) {
   require(s.interval_frames >= 1 && s.interval_frames <= 100000, "scale.shift_interval_frames",
           "must be in [1, 100000]");
   require(finite(s.threshold_px) && s.threshold_px > 0.0, "scale.shift_threshold_px", "must be > 0 px");
+  require(s.reference_frames >= 1 && s.reference_frames <= 10000, "scale.reference_frames",
+          "must be in [1, 10000] frames");
 }
 
 }  // namespace gyrod::core::readout

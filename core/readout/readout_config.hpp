@@ -7,16 +7,30 @@
 // rows y0, y0 + 1, ..., y1 - 1 (y1 is one past the last row), as in the simulator and
 // in cv::Range.
 
+#include <cstdint>
 #include <string_view>
 
 namespace gyrod::core::readout {
 
-/// The fixed linear scale of a measurement (NOTES.md, section 3.1):
-///   position_incr = sign * (x_px - zero_px) / px_per_incr
+/// How a pointer column becomes increments.
+enum class ScaleMode : std::uint8_t {
+  ticks,   ///< through the ticks seen in every frame (tick_scale.hpp), whenever they are visible; else linear
+  linear,  ///< the fixed linear scale below, whatever the ticks show
+};
+
+/// "ticks" | "linear"; throws InputError naming `key`.
+[[nodiscard]] ScaleMode parse_scale_mode(std::string_view text, std::string_view key = "scale.mode");
+[[nodiscard]] std::string_view name(ScaleMode mode);
+
+/// The scale of a measurement. In linear mode (NOTES.md, section 3.1: a fixed linear scale)
+///   position_incr = sign * (x_px - zero_px) / px_per_incr;
+/// in ticks mode the labelling of the ticks seen: zero_px says which tick is zero (the
+/// one nearest it), sign the direction, px_per_incr the nominal pitch.
 struct ScaleConfig {
   double zero_px = 320.0;       ///< image column of scale zero
   double px_per_incr = 15.625;  ///< tick pitch in pixels (the paper: 1 px = 0.064 incr)
   int sign = +1;                ///< +1: increments grow to the right in the image; -1: to the left
+  ScaleMode mode = ScaleMode::ticks;
 
   [[nodiscard]] double to_incr(double x_px) const { return sign * (x_px - zero_px) / px_per_incr; }
   [[nodiscard]] double to_px(double position_incr) const { return zero_px + sign * px_per_incr * position_incr; }
@@ -68,13 +82,15 @@ struct ReadoutTuning {
   double tick_detect_dn = 0.15;          ///< automatic masking: tick-comb amplitude (DN) that counts as ticks
 };
 
-/// Camera-shift monitor: the tick comb's position, checked every few frames.
+/// The ticks watched in every frame: the tick scale (ticks mode) and the camera shift
+/// (both modes; tick_scale.hpp).
 struct ShiftMonitorConfig {
-  bool enabled = true;
-  PixelRange tick_rows{};     ///< rows showing the ticks; empty: the pointer rows, if they show ticks
-  int interval_frames = 25;   ///< check every this many frames (25: once a second at 25 fps)
+  bool enabled = true;        ///< linear mode: watch the ticks for camera_shift_px (ticks mode always does)
+  PixelRange tick_rows{};     ///< rows showing every tick; empty: found in the measurement's first frame
+  int interval_frames = 25;   ///< linear mode: watch every this many frames (25: once a second at 25 fps)
   double threshold_px = 0.3;  ///< |shift| above this raises camera_moved
-  bool compensate = false;    ///< correct position_incr by the measured shift (off: only flag it)
+  bool compensate = false;    ///< linear mode: correct position_incr by the measured shift (off: only flag it)
+  int reference_frames = 25;  ///< frames averaged for the ticks' reference at the start of a measurement
 };
 
 struct ReadoutConfig {

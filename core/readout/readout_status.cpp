@@ -24,6 +24,8 @@ std::string_view name(ReadoutStatus status) {
       return "pointer_at_edge";
     case ReadoutStatus::low_confidence:
       return "low_confidence";
+    case ReadoutStatus::no_scale:
+      return "no_scale";
   }
   return "unknown";
 }
@@ -48,6 +50,9 @@ std::string_view describe(ReadoutStatus status) {
       return "the pointer is at the edge of the readable columns";
     case ReadoutStatus::low_confidence:
       return "a pointer-like line was found but failed a confidence check";
+    case ReadoutStatus::no_scale:
+      return "the pointer was found but the tick scale cannot convert it yet (learning the ticks, or they do not "
+             "match their reference in this frame)";
   }
   return "unknown status";
 }

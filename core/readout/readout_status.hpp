@@ -18,6 +18,7 @@ enum class ReadoutStatus : std::uint8_t {
   no_pointer,       ///< nothing in the pointer rows looks like the pointer
   pointer_at_edge,  ///< the pointer is too close to the image's or the usable columns' edge to be fitted
   low_confidence,   ///< a pointer-like line was found, but a confidence check failed (see flags)
+  no_scale,  ///< the pointer was found, but the tick scale cannot convert it in this frame (see the scale's reason)
 };
 
 /// Short machine name ("ok", "empty_frame", ...), stable for logs and the socket.

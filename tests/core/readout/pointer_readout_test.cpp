@@ -285,7 +285,7 @@ TEST(PointerReadout, CameraShiftIsDetectedAndOptionallyCompensated) {
   const auto scene = scene_preset("clean");
   auto config = config_for(scene);
   config.shift.tick_rows = {scene.short_tick_top_px, scene.tick_bottom_px};
-  config.shift.interval_frames = 5;
+  config.shift.reference_frames = 5;
   auto compensated_config = config;
   compensated_config.shift.compensate = true;
   PointerReadout flagging(config);

@@ -37,24 +37,30 @@ TEST(ReadoutAllocation, CounterSeesAllocations) {
 }
 
 TEST(ReadoutAllocation, TrackingAllocatesNothingAfterWarmUp) {
-  for (const char* preset : {"clean", "hard"}) {
-    const auto scene = testing::scene_preset(preset);
-    const std::vector<cv::Mat> frames = sweep(scene, 150);
-    auto config = testing::config_for(scene);
-    config.shift.tick_rows = {scene.short_tick_top_px, scene.tick_bottom_px};
-    config.shift.interval_frames = 7;  // the shift monitor runs inside the measured frames too
-    PointerReadout readout(config);
-    PointerReading reading;
-    for (int i = 0; i < 10; ++i) readout.process(frames[static_cast<std::size_t>(i)], reading);  // warm-up
-    int tracked = 0;
-    const long allocations = allocations_during([&] {
-      for (std::size_t i = 10; i < frames.size(); ++i) {
-        readout.process(frames[i], reading);
-        tracked += reading.mode == ReadoutMode::tracked ? 1 : 0;
+  // Both scales; the tick scale builds its reference (frame 25) inside the counted frames.
+  for (const ScaleMode mode : {ScaleMode::linear, ScaleMode::ticks}) {
+    for (const char* preset : {"clean", "hard"}) {
+      const auto scene = testing::scene_preset(preset);
+      const std::vector<cv::Mat> frames = sweep(scene, 150);
+      auto config = testing::config_for(scene, mode);
+      if (mode == ScaleMode::linear) config.shift.tick_rows = {scene.short_tick_top_px, scene.tick_bottom_px};
+      PointerReadout readout(config);
+      PointerReading reading;
+      for (int i = 0; i < 10; ++i) readout.process(frames[static_cast<std::size_t>(i)], reading);  // warm-up
+      int tracked = 0;
+      const long allocations = allocations_during([&] {
+        for (std::size_t i = 10; i < frames.size(); ++i) {
+          readout.process(frames[i], reading);
+          tracked += reading.mode == ReadoutMode::tracked ? 1 : 0;
+        }
+      });
+      EXPECT_EQ(allocations, 0) << preset << " " << name(mode);
+      EXPECT_GT(tracked, 130) << preset << " " << name(mode);
+      EXPECT_EQ(readout.tick_scale().state(), TickScaleState::ready) << preset << " " << name(mode);
+      if (mode == ScaleMode::ticks) {
+        EXPECT_TRUE(reading.ok()) << preset << ": " << name(reading.status);
       }
-    });
-    EXPECT_EQ(allocations, 0) << preset;
-    EXPECT_GT(tracked, 130) << preset;
+    }
   }
 }
 

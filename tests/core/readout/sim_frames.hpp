@@ -46,8 +46,11 @@ inline cv::Mat render_at(const sim::SceneParams& scene, double x_px, std::uint64
   return FrameMaker(scene).at(x_px, seed, display_shift_px, gain);
 }
 
-inline ReadoutConfig config_for(const sim::SceneParams& scene) {
+/// The config a surveyor would write for the scene. Linear by default: most tests look
+/// at single frames, and the tick scale needs its first frames to learn the ticks.
+inline ReadoutConfig config_for(const sim::SceneParams& scene, ScaleMode mode = ScaleMode::linear) {
   ReadoutConfig c;
+  c.scale.mode = mode;
   c.scale.zero_px = scene.scale.zero_px;
   c.scale.px_per_incr = scene.scale.px_per_incr;
   c.scale.sign = scene.scale.sign;

@@ -1,0 +1,153 @@
+// The tick-referenced scale through the readout: the pointer read against the ticks of
+// the same frames, on simulated displays that move in the camera's view.
+#include <cmath>
+#include <cstdint>
+
+#include <gtest/gtest.h>
+
+#include "core/readout/pointer_readout.hpp"
+#include "tests/core/readout/sim_frames.hpp"
+
+namespace gyrod::core::readout {
+namespace {
+
+using testing::config_for;
+using testing::scene_preset;
+
+// Clean scene: the pointer's own bound is ~0.0027 px; the tick scale may add a little.
+constexpr double kCleanTolerancePx = 0.012;
+
+struct Camera {
+  PointerReadout readout;
+  testing::FrameMaker frames;
+  int frame = 0;
+
+  Camera(const sim::SceneParams& scene, const ReadoutConfig& config) : readout(config), frames(scene) {}
+
+  // The gyro at u, the display shifted by shift_px in the camera's view.
+  PointerReading at(const sim::SceneParams& scene, double u, double shift_px) {
+    const double x_display = scene.scale.zero_px + scene.scale.sign * scene.scale.px_per_incr * u;
+    return readout.process(frames.at(x_display, 1000 + static_cast<std::uint64_t>(frame++), shift_px));
+  }
+};
+
+double swing(int i) {
+  return 4.0 * std::sin(0.05 * i);
+}
+
+TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
+  // The reference comes from the first frame, then from the average of the first
+  // reference_frames frames: readings throughout, continuous across the refinement.
+  const auto scene = scene_preset("clean");
+  auto config = config_for(scene, ScaleMode::ticks);
+  Camera run(scene, config);
+  const int reference = config.shift.reference_frames;
+  for (int i = 0; i < reference + 40; ++i) {
+    const double u = swing(i);
+    const PointerReading r = run.at(scene, u, 0.0);
+    ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
+    EXPECT_EQ(r.scale_mode, ScaleMode::ticks);
+    EXPECT_NEAR(r.position_incr, u, kCleanTolerancePx / scene.scale.px_per_incr) << i;
+    EXPECT_GT(r.sigma_incr, 0.0);
+    EXPECT_LT(r.sigma_incr, 0.01 / scene.scale.px_per_incr);
+    EXPECT_NEAR(r.camera_shift_px, 0.0, 0.01);
+    EXPECT_TRUE(r.scale_sigma_incr >= 0.0 && r.scale_sigma_incr < 1e-4) << r.scale_sigma_incr;
+  }
+  EXPECT_EQ(run.readout.tick_scale().state(), TickScaleState::ready);
+  EXPECT_EQ(run.readout.tick_scale().geometry_fit().model, GeometryModel::linear);
+  // The tick rows were found in the first frame: where every tick shows.
+  EXPECT_GE(run.readout.tick_rows().begin, scene.short_tick_top_px - 2);
+  EXPECT_LE(run.readout.tick_rows().end, scene.tick_bottom_px + 2);
+  EXPECT_NEAR(run.readout.tick_scale().zero_offset_px(), 0.0, 0.01);
+  EXPECT_NEAR(run.readout.tick_scale().pitch_ratio(), 1.0, 1e-3);
+}
+
+TEST(TickScale, AKnockedCameraDoesNotMoveTheReading) {
+  const auto scene = scene_preset("clean");
+  Camera ticks(scene, config_for(scene, ScaleMode::ticks));
+  auto linear_config = config_for(scene, ScaleMode::linear);
+  Camera linear(scene, linear_config);
+  const int reference = ticks.readout.config().shift.reference_frames;
+  for (int i = 0; i < reference + 80; ++i) {
+    const double u = swing(i);
+    const double shift = i < reference + 30 ? 0.0 : 2.5;  // knocked by 2.5 px
+    const PointerReading r = ticks.at(scene, u, shift);
+    const PointerReading l = linear.at(scene, u, shift);
+    if (i < reference) continue;
+    ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
+    EXPECT_NEAR(r.position_incr, u, kCleanTolerancePx / scene.scale.px_per_incr) << i;
+    EXPECT_NEAR(r.camera_shift_px, shift, 0.01) << i;
+    EXPECT_EQ(r.camera_moved, shift > 0.0);
+    ASSERT_TRUE(l.ok());
+    // The linear scale sees the knock as a jump of the gyro; it reports the same shift.
+    EXPECT_NEAR(l.position_incr, u + shift / scene.scale.px_per_incr, kCleanTolerancePx / scene.scale.px_per_incr);
+    EXPECT_NEAR(l.camera_shift_px, shift, 0.01) << i;
+  }
+}
+
+TEST(TickScale, FollowsADriftingCamera) {
+  const auto scene = scene_preset("clean");
+  Camera run(scene, config_for(scene, ScaleMode::ticks));
+  const int reference = run.readout.config().shift.reference_frames;
+  for (int i = 0; i < reference + 200; ++i) {
+    const double u = swing(i);
+    const double shift = i < reference ? 0.0 : 0.03 * (i - reference);  // 6 px in 200 frames, past a pitch/3
+    const PointerReading r = run.at(scene, u, shift);
+    if (i < reference) continue;
+    ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
+    EXPECT_NEAR(r.position_incr, u, kCleanTolerancePx / scene.scale.px_per_incr) << i;
+    EXPECT_NEAR(r.camera_shift_px, shift, 0.01) << i;
+  }
+}
+
+TEST(TickScale, TicksInsideThePointerRowsAndUnderAStillPointer) {
+  // The hard scene: ticks cross the pointer rows, JPEG, flicker. The pointer stands
+  // still while the reference is learned (as in tracking), hiding the ticks under it.
+  const auto scene = scene_preset("hard");
+  Camera run(scene, config_for(scene, ScaleMode::ticks));
+  const int reference = run.readout.config().shift.reference_frames;
+  double worst = 0.0;
+  int read = 0;
+  for (int i = 0; i < reference + 60; ++i) {
+    const double u = i < reference ? 0.37 : 0.37 + swing(i - reference);
+    const double shift = i < reference + 30 ? 0.0 : -1.7;
+    const PointerReading r = run.at(scene, u, shift);
+    if (i < reference || !r.ok()) continue;
+    ++read;
+    worst = std::max(worst, std::abs(r.position_incr - u));
+  }
+  EXPECT_EQ(run.readout.tick_scale().state(), TickScaleState::ready) << run.readout.tick_scale().reason();
+  EXPECT_GE(read, 55);
+  EXPECT_LT(worst, 0.06 / scene.scale.px_per_incr);
+}
+
+TEST(TickScale, NoTicksFallsBackToTheLinearScaleAndSaysSo) {
+  auto scene = scene_preset("clean");
+  scene.tick_depth = 0.0;
+  scene.digits = false;
+  Camera run(scene, config_for(scene, ScaleMode::ticks));
+  PointerReading r;
+  for (int i = 0; i < 3; ++i) r = run.at(scene, 1.0, 0.0);
+  ASSERT_TRUE(r.ok()) << name(r.status);
+  EXPECT_EQ(r.scale_mode, ScaleMode::linear);
+  EXPECT_TRUE(std::isnan(r.camera_shift_px));
+  EXPECT_NE(run.readout.tick_scale().state(), TickScaleState::ready);
+  EXPECT_NEAR(r.position_incr, 1.0, kCleanTolerancePx / scene.scale.px_per_incr);
+}
+
+TEST(TickScale, TheConfiguredZeroLabelsTheTicks) {
+  // The config's zero_px is a tick and a half off the display's zero: the tick nearest
+  // it is taken as zero, and the offset is reported.
+  const auto scene = scene_preset("clean");
+  auto config = config_for(scene, ScaleMode::ticks);
+  config.scale.zero_px = scene.scale.zero_px + 0.4 * scene.scale.px_per_incr;
+  Camera run(scene, config);
+  PointerReading r;
+  for (int i = 0; i < config.shift.reference_frames + 2; ++i) r = run.at(scene, 2.0, 0.0);
+  ASSERT_TRUE(r.ok()) << name(r.status);
+  EXPECT_NEAR(r.position_incr, 2.0, kCleanTolerancePx / scene.scale.px_per_incr);
+  EXPECT_NEAR(run.readout.tick_scale().zero_offset_px(), 0.4 * scene.scale.px_per_incr, 0.02);
+}
+
+}  // namespace
+}  // namespace gyrod::core::readout
