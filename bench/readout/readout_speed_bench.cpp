@@ -1,6 +1,8 @@
-// Readout speed (issue 3), one core, 640x480 8-bit: tracking and full-width
-// acquisition per frame (median and tails over many frames), against a full-frame
-// cv::matchTemplate of the paper's 21x90 template. Run pinned: taskset -c 1.
+// Readout speed, one core, 640x480 8-bit: tracking and full-width acquisition per
+// frame (median and tails over many frames), against a full-frame cv::matchTemplate of
+// the paper's 21x90 template; and what the tick-referenced scale adds (the pointer
+// alone with the ticks not watched, beside the same frames read through the ticks, and
+// the tick scale's own update timed alone). Run pinned: taskset -c 1.
 //   bench_readout_speed [--frames N]
 #include <algorithm>
 #include <chrono>
@@ -50,10 +52,20 @@ std::vector<cv::Mat> render_frames(const std::string& preset, int count) {
 
 // Per-frame time of the readout over consecutive frames; `acquire` forces a full-width
 // search on every frame.
-Timing time_readout(const std::string& preset, const std::vector<cv::Mat>& frames, bool acquire, int& failures) {
+enum class Scale { ticks, pointer_only };
+
+Timing time_readout(const std::string& preset, const std::vector<cv::Mat>& frames, bool acquire, int& failures,
+                    Scale scale = Scale::ticks) {
   gyrod::sim::SceneParams scene;
   gyrod::sim::apply_scene_preset(scene, preset);
-  gyrod::core::readout::PointerReadout readout(gyrod::bench::readout_config_for(scene));
+  auto config = gyrod::bench::readout_config_for(scene);
+  if (scale == Scale::pointer_only) {
+    config.scale.mode = gyrod::core::readout::ScaleMode::linear;
+    config.shift.enabled = false;  // the ticks not watched at all
+  } else {
+    config.scale.mode = gyrod::core::readout::ScaleMode::ticks;
+  }
+  gyrod::core::readout::PointerReadout readout(config);
   gyrod::core::readout::PointerReading reading;
   std::vector<double> ms;
   failures = 0;
@@ -68,6 +80,32 @@ Timing time_readout(const std::string& preset, const std::vector<cv::Mat>& frame
         ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
         failures += reading.ok() ? 0 : 1;
       }
+    }
+  }
+  return summarise(ms);
+}
+
+// The tick scale's own work per frame (its reference built on the first frames).
+Timing time_tick_scale(const std::string& preset, const std::vector<cv::Mat>& frames) {
+  gyrod::sim::SceneParams scene;
+  gyrod::sim::apply_scene_preset(scene, preset);
+  const auto config = gyrod::bench::readout_config_for(scene);
+  gyrod::core::readout::TickScaleSetup setup;
+  setup.scale = config.scale;
+  setup.tick_rows = {scene.short_tick_top_px, scene.tick_bottom_px};
+  setup.pointer_rows = config.pointer_rows;
+  setup.polarity = config.polarity;
+  gyrod::core::readout::TickScale ticks;
+  ticks.configure(setup, frames.front().cols, frames.front().rows);
+  std::vector<double> ms;
+  volatile double sink = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const cv::Mat& frame : frames) {
+      const auto start = Clock::now();
+      ticks.update(frame, {});
+      sink = sink + ticks.label_at(320.0);
+      const auto stop = Clock::now();
+      if (pass == 1) ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
     }
   }
   return summarise(ms);
@@ -121,6 +159,14 @@ int main(int argc, char** argv) {
   row("full-width acquisition, clean scene", acquire_clean, "<= 25 ms");
   const Timing acquire_hard = time_readout("hard", hard, true, failures);
   row("full-width acquisition, hard scene", acquire_hard, "<= 25 ms");
+  const Timing pointer_clean = time_readout("clean", clean, false, failures, Scale::pointer_only);
+  row("tracking, clean, the pointer alone (ticks not watched)", pointer_clean, "reference");
+  const Timing pointer_hard = time_readout("hard", hard, false, failures, Scale::pointer_only);
+  row("tracking, hard, the pointer alone (ticks not watched)", pointer_hard, "reference");
+  const Timing ticks_clean = time_tick_scale("clean", clean);
+  row("tick scale alone: shift + map, clean", ticks_clean, "<= 0.05 ms median");
+  const Timing ticks_hard = time_tick_scale("hard", hard);
+  row("tick scale alone: shift + map, hard", ticks_hard, "<= 0.05 ms median");
 
   gyrod::sim::SceneParams scene;
   cv::Mat templ(scene.pointer_bottom_px - scene.pointer_top_px, 21, CV_8UC1, cv::Scalar(255));
@@ -144,5 +190,11 @@ int main(int argc, char** argv) {
               acquire_clean.median_ms, acquire_hard.median_ms);
   std::printf("frames without a reading while timing tracking: clean %d, hard %d\n", track_clean_failures,
               track_hard_failures);
+  std::printf(
+      "tick map: %.4f ms (clean) / %.4f ms (hard) median alone; through the ticks minus the pointer alone: "
+      "%.4f / %.4f ms; target <= 0.05 ms: %s\n",
+      ticks_clean.median_ms, ticks_hard.median_ms, track_clean.median_ms - pointer_clean.median_ms,
+      track_hard.median_ms - pointer_hard.median_ms,
+      ticks_clean.median_ms <= 0.05 && ticks_hard.median_ms <= 0.05 ? "PASS" : "FAIL");
   return 0;
 }
