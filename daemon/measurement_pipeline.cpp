@@ -165,6 +165,17 @@ void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord&
   if (readout_.config().scale.mode == core::readout::ScaleMode::ticks) {
     record.scale_reason = readout_.tick_scale().reason();
   }
+  const core::readout::TickScale& ticks = readout_.tick_scale();
+  if (ticks.state() == core::readout::TickScaleState::ready) {
+    record.scale_model = core::readout::name(ticks.geometry_fit().model);
+    record.scale_ticks = ticks.reference_ticks();
+    record.scale_zero_offset_px = finite(ticks.zero_offset_px());
+    record.scale_pitch_ratio = finite(ticks.pitch_ratio());
+    if (!scale_checked_) {
+      scale_checked_ = true;
+      check_scale_labelling(ticks);
+    }
+  }
   if (reading_.ok()) {
     record.position_incr = reading_.position_incr;
     record.position_px = reading_.position_px;
@@ -172,6 +183,25 @@ void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord&
   } else {
     record.reason = core::readout::name(reading_.status);
   }
+}
+
+void MeasurementPipeline::check_scale_labelling(const core::readout::TickScale& ticks) const {
+  // Once per measurement: what the ticks show against the [scale] that labels them.
+  const double pitch = readout_.config().scale.px_per_incr;
+  const double offset = ticks.zero_offset_px();
+  if (std::abs(offset) > 0.25 * pitch) {
+    log::warning(
+        "scale: the zero tick is %.2f px from scale.zero_px (%.1f px): the tick nearest it is taken as zero; if the "
+        "camera moved since calibration, check the labelling (gyroctl calibrate-scale)",
+        -offset, readout_.config().scale.zero_px);
+  }
+  if (std::abs(ticks.pitch_ratio() - 1.0) > 0.05) {
+    log::warning("scale: the ticks are %.3f px apart at the zero tick, scale.px_per_incr says %.3f px",
+                 ticks.pitch_ratio() * pitch, pitch);
+  }
+  const std::string_view model = core::readout::name(ticks.geometry_fit().model);
+  log::info("scale: through %d ticks, %.*s map, zero tick %.3f px from scale.zero_px", ticks.reference_ticks(),
+            static_cast<int>(model.size()), model.data(), -offset);
 }
 
 void MeasurementPipeline::fill_fit(FrameRecord& record) const {
@@ -183,6 +213,7 @@ void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {
       fit_config(setup, config_.source.kind == config::SourceConfig::Kind::sim ? config_.sim.fps : config_.camera.fps));
   first_timestamp_s_.reset();
   readout_.reset();
+  scale_checked_ = false;
 }
 
 FitFields MeasurementPipeline::end_measurement() {

@@ -50,6 +50,7 @@ class MeasurementPipeline final : public Pipeline {
  private:
   void fill_reading(const capture::Frame& frame, FrameRecord& record);
   void fill_fit(FrameRecord& record) const;
+  void check_scale_labelling(const core::readout::TickScale& ticks) const;
 
   config::Config config_;
   std::string source_;
@@ -66,6 +67,7 @@ class MeasurementPipeline final : public Pipeline {
   std::optional<double> first_timestamp_s_;
   double last_timestamp_s_ = 0.0;
   bool have_last_timestamp_ = false;
+  bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
 };
 
 }  // namespace gyrod::daemon

@@ -142,6 +142,10 @@ void write_status(JsonWriter& w, const StatusRecord& status, std::string_view ta
     w.field("camera_shift_px", f.camera_shift_px);
     if (!f.scale.empty()) w.field("scale", f.scale);
     if (!f.scale_reason.empty()) w.field("scale_reason", f.scale_reason);
+    if (!f.scale_model.empty()) w.field("scale_model", f.scale_model);
+    w.field("scale_ticks", f.scale_ticks);
+    w.field("scale_zero_offset_px", f.scale_zero_offset_px);
+    w.field("scale_pitch_ratio", f.scale_pitch_ratio);
     if (!f.reason.empty()) w.field("reason", f.reason);
     write_fit_members(w, f.fit);
   } else {

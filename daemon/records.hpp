@@ -69,11 +69,16 @@ struct FrameRecord {
   std::optional<double> position_px;          ///< [position_px] pointer's image column
   std::optional<double> position_sigma_incr;  ///< [position_sigma] 1-sigma of this frame's position
   std::optional<double> camera_shift_px;      ///< [camera_shift_px] scale's shift in the image since the start
-  std::string_view scale;                   ///< [scale] "ticks" | "linear": how position was converted; static storage
-  std::string_view scale_reason;            ///< [scale_reason] why the tick scale is not converting; static storage
-  std::string_view reason;                  ///< [reason] why there is no position; static storage only
-  std::optional<std::int64_t> frames_lost;  ///< [frames_lost] lost so far in this measurement
-  MeasurementId measurement;                ///< [measurement] id of the running measurement; empty when idle
+  std::string_view scale;         ///< [scale] "ticks" | "linear": how position was converted; static storage
+  std::string_view scale_reason;  ///< [scale_reason] why the tick scale is not converting; static storage
+  // The tick scale's reference, for STATUS only (not in FRAME): what was seen against [scale].
+  std::string_view scale_model;                ///< [scale_model] "linear" | "rotated" | "radial" | "radial2"
+  std::optional<std::int64_t> scale_ticks;     ///< [scale_ticks] ticks in the reference
+  std::optional<double> scale_zero_offset_px;  ///< [scale_zero_offset_px] scale.zero_px minus the zero tick seen
+  std::optional<double> scale_pitch_ratio;     ///< [scale_pitch_ratio] pitch seen / scale.px_per_incr
+  std::string_view reason;                     ///< [reason] why there is no position; static storage only
+  std::optional<std::int64_t> frames_lost;     ///< [frames_lost] lost so far in this measurement
+  MeasurementId measurement;                   ///< [measurement] id of the running measurement; empty when idle
   FitFields fit;
 };
 static_assert(std::is_trivially_copyable_v<FrameRecord>, "FrameRecord travels through the handoff by copy");

@@ -83,3 +83,11 @@ gyrod_add_gtest(daemon_pipeline_allocation_test
 gyrod_add_gtest(daemon_pipeline_settings_test
   SOURCES pipeline_settings_test.cpp
   LIBS gyrod_daemon)
+
+# The shipped gyrod on a camera that moves (a knock, a drift): readings through the ticks.
+gyrod_add_gtest(daemon_camera_motion_e2e_test
+  SOURCES camera_motion_e2e_test.cpp
+  LIBS gyrod_daemon_test_support
+  LABELS threads)
+add_dependencies(daemon_camera_motion_e2e_test gyrod)
+target_compile_definitions(daemon_camera_motion_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
