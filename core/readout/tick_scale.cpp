@@ -19,7 +19,7 @@ constexpr double kShiftConvergedPx = 1e-5;
 // A frame whose comb fits its reference this much worse than usual (variance ratio)
 // has moved further than the local search reaches: find the shift again.
 constexpr double kJumpVarianceRatio = 16.0;
-constexpr int kNoiseMemoryFrames = 50;
+constexpr int kTickNoiseMemoryFrames = 50;
 // The camera moved this far while the first frames were averaged: keep the first frame's reference.
 constexpr double kRefineShiftLimitPx = 0.05;
 
@@ -433,7 +433,7 @@ void TickScale::track(const cv::Mat& frame, std::span<const std::uint8_t> usable
       return;
     }
   }
-  noise_frames_ = std::min(noise_frames_ + 1, kNoiseMemoryFrames);
+  noise_frames_ = std::min(noise_frames_ + 1, kTickNoiseMemoryFrames);
   noise_variance_dn2_ += (variance - noise_variance_dn2_) / noise_frames_;
   shift_px_ = shift;
   gain_ = gain;
