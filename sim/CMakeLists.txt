@@ -1,8 +1,12 @@
 # gyrod_sim: the simulated gyro display, the project's own ground truth. -> core, codec
 add_library(gyrod_sim STATIC
   scene_params.cpp
+  scene_geometry.cpp
+  pointer_profile.cpp
+  block_mt19937_64.cpp
   gaussian_table.cpp
   display_renderer.cpp
+  display_renderer_warped.cpp
   measurement_simulator.cpp
   params_json.cpp
 )

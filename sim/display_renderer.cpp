@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/gaussian_line.hpp"
 #include "sim/gaussian_table.hpp"
+#include "sim/scene_geometry.hpp"
 
 namespace gyrod::sim {
 
@@ -49,6 +50,20 @@ void validate(const SceneParams& s) {
   require(s.electrons_per_dn >= 0.0, "electrons_per_dn must be >= 0 (0 = no shot noise)");
   require(s.flicker_fraction >= 0.0 && s.flicker_fraction < 0.5, "flicker_fraction must be in [0, 0.5)");
   require(s.jpeg_quality >= 0 && s.jpeg_quality <= 100, "jpeg_quality must be 0 (off) or 1..100");
+  require(s.graduation.error_incr >= 0.0 && s.graduation.error_incr < 0.5, "graduation.error_incr must be in [0, 0.5)");
+  const auto& e = s.eyepiece;
+  require(e.radius_px >= 0.0, "eyepiece.radius_px must be >= 0 (0: no eyepiece circle)");
+  require(e.radius_px == 0.0 || (e.edge_sigma_px > 0.05 && e.edge_sigma_px < 200.0),
+          "eyepiece.edge_sigma_px must be in (0.05, 200)");
+  require(e.rim_vignetting >= 0.0 && e.rim_vignetting < 1.0, "eyepiece.rim_vignetting must be in [0, 1)");
+  require(std::isfinite(s.camera_thermal_drift_px) && std::abs(s.camera_thermal_drift_px) < 1000.0,
+          "camera_thermal_drift_px must be in (-1000, 1000)");
+  require(s.camera_thermal_tau_s > 0.0, "camera_thermal_tau_s must be > 0");
+}
+
+const SceneParams& validated(const SceneParams& s) {
+  validate(s);
+  return s;
 }
 
 // Weight of a row range [top, bottom) at row `y`, softened by defocus.
@@ -62,8 +77,8 @@ float row_weight(int y, int top, int bottom, double blur_px) {
 
 }  // namespace
 
-DisplayRenderer::DisplayRenderer(const SceneParams& scene) : scene_(scene) {
-  validate(scene_);
+DisplayRenderer::DisplayRenderer(const SceneParams& scene)
+    : scene_(validated(scene)), geometry_(scene_), pointer_shape_(scene_), warped_(geometry_.warped()) {
   const int w = scene_.width_px;
   const int h = scene_.height_px;
   const double d = scene_.defocus_sigma_px;
@@ -82,7 +97,14 @@ DisplayRenderer::DisplayRenderer(const SceneParams& scene) : scene_(scene) {
       const double ry = (y + 0.5 - cy) / cy;
       const double vignette = 1.0 - scene_.vignetting * 0.5 * (rx * rx + ry * ry);
       const double slope = 1.0 + scene_.gradient * ((x + 0.5) / w - 0.5);
-      illumination_[static_cast<std::size_t>(y) * w + x] = static_cast<float>(vignette * slope);
+      // The eyepiece circle is part of the camera's optics: fixed in the image. Far
+      // outside it the light is flushed to 0 (denormal floats would slow every frame).
+      double light = vignette * slope;
+      if (scene_.eyepiece.radius_px > 0.0) {
+        light *= geometry_.eyepiece_transmission({x * 1.0, y + 0.5});
+        light = light < 1e-6 ? 0.0 : light;
+      }
+      illumination_[static_cast<std::size_t>(y) * w + x] = static_cast<float>(light);
     }
   }
 
@@ -135,6 +157,9 @@ DisplayRenderer::DisplayRenderer(const SceneParams& scene) : scene_(scene) {
   noise_row_.assign(w, 0.0F);
   tick_row_.assign(w, 0.0F);
   value_row_.assign(w, 0.0F);
+  if (warped_) {
+    build_warp();
+  }
 }
 
 void DisplayRenderer::update_scale_layers(double display_shift_px) {
@@ -148,7 +173,8 @@ void DisplayRenderer::update_scale_layers(double display_shift_px) {
   const int k_limit = static_cast<int>(std::ceil((w + std::abs(display_shift_px)) / scale.px_per_incr)) + 2;
   const double reach = 6.0 * tick_sigma_eff_px_ + 1.0;
   for (int k = -k_limit; k <= k_limit; ++k) {
-    const double centre = scale.zero_px + display_shift_px + scale.sign * scale.px_per_incr * k;
+    const double error_incr = graduation_error_incr(scene_.graduation, k);  // 0 without a graduation error
+    const double centre = scale.zero_px + display_shift_px + scale.sign * scale.px_per_incr * (k + error_incr);
     const int first = std::max(0, static_cast<int>(std::floor(centre - reach)));
     const int last = std::min(w - 1, static_cast<int>(std::ceil(centre + reach)));
     for (int x = first; x <= last; ++x) {
@@ -175,6 +201,18 @@ void DisplayRenderer::compute_pointer_profile(const FrameExposure& exposure) {
   const int w = scene_.width_px;
   const double reach = 7.0 * pointer_sigma_eff_px_ + 1.0;
   const double weight = pointer_peak_scale_ / n;
+  if (scene_.pointer_shape.kind != PointerKind::gaussian) {
+    const double shape_reach = pointer_shape_.reach_px();
+    for (int i = 0; i < n; ++i) {
+      const double centre = exposure.pointer_x_px[i];
+      const int first = std::max(0, static_cast<int>(std::floor(centre - shape_reach)));
+      const int last = std::min(w - 1, static_cast<int>(std::ceil(centre + shape_reach)));
+      for (int x = first; x <= last; ++x) {
+        pointer_profile_[x] += static_cast<float>(pointer_shape_.mean_over(x - 0.5 - centre, x + 0.5 - centre) / n);
+      }
+    }
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     const double centre = exposure.pointer_x_px[i];
     const int first = std::max(0, static_cast<int>(std::floor(centre - reach)));
@@ -186,12 +224,21 @@ void DisplayRenderer::compute_pointer_profile(const FrameExposure& exposure) {
 }
 
 void DisplayRenderer::prepare(const FrameExposure& exposure) {
+  gain_ = static_cast<float>(exposure.illumination_gain);
+  if (warped_) {
+    update_warped_layers(exposure.display_shift_px);
+    prepare_warped_pointer(exposure);
+    return;
+  }
   update_scale_layers(exposure.display_shift_px);
   compute_pointer_profile(exposure);
-  gain_ = static_cast<float>(exposure.illumination_gain);
 }
 
 void DisplayRenderer::row_irradiance(int y, float* value) {
+  if (warped_) {
+    row_irradiance_warped(y, value);
+    return;
+  }
   const int w = scene_.width_px;
   const auto black = static_cast<float>(scene_.black_dn);
   const auto span = static_cast<float>(scene_.white_dn - scene_.black_dn);
@@ -244,7 +291,7 @@ void DisplayRenderer::render(const FrameExposure& exposure, cv::Mat& out) {
   const int h = scene_.height_px;
   out.create(h, w, CV_8UC1);  // no-op when already of this size and type
   prepare(exposure);
-  std::mt19937_64 rng(exposure.noise_seed);
+  BlockMt19937_64 rng(exposure.noise_seed);  // std::mt19937_64's sequence, faster
   const GaussianTable& gauss = GaussianTable::instance();
   const bool shot_noise = scene_.electrons_per_dn > 0.0;
   const float read_sigma = noise_sigma_by_level_[0];
@@ -264,10 +311,14 @@ void DisplayRenderer::render(const FrameExposure& exposure, cv::Mat& out) {
         value[x] += read_sigma * noise[x];
       }
     }
-    // 8-bit quantisation: round to nearest after clamping.
+    // 8-bit quantisation: round to nearest, clamped to 0..255. Clamped after the
+    // conversion, in integers, so that the compiler vectorises it: a float clamp stays a
+    // branchy scalar loop (its comparisons differ from maxps at -0 and NaN), and at a dark
+    // eyepiece rim, where the noise straddles 0, it mispredicts every other pixel.
     auto* pixel = out.ptr<std::uint8_t>(y);
     for (int x = 0; x < w; ++x) {
-      pixel[x] = static_cast<std::uint8_t>(std::clamp(value[x], 0.0F, 255.0F) + 0.5F);
+      const int level = static_cast<int>(value[x] + 0.5F);  // = (int)(clamp(v, 0, 255) + 0.5) after the clamp below
+      pixel[x] = static_cast<std::uint8_t>(std::min(std::max(level, 0), 255));
     }
   }
 

@@ -42,7 +42,8 @@ const GaussianTable& GaussianTable::instance() {
   return table;
 }
 
-void GaussianTable::fill(std::mt19937_64& rng, float* out, std::size_t count) const {
+template <typename Engine>
+void GaussianTable::fill_from(Engine& rng, float* out, std::size_t count) const {
   std::size_t i = 0;
   while (i + 4 <= count) {
     const std::uint64_t word = rng();
@@ -59,6 +60,14 @@ void GaussianTable::fill(std::mt19937_64& rng, float* out, std::size_t count) co
       word >>= 16;
     }
   }
+}
+
+void GaussianTable::fill(std::mt19937_64& rng, float* out, std::size_t count) const {
+  fill_from(rng, out, count);
+}
+
+void GaussianTable::fill(BlockMt19937_64& rng, float* out, std::size_t count) const {
+  fill_from(rng, out, count);
 }
 
 }  // namespace gyrod::sim

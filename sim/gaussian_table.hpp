@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <random>
 
+#include "sim/block_mt19937_64.hpp"
+
 namespace gyrod::sim {
 
 class GaussianTable {
@@ -21,11 +23,16 @@ class GaussianTable {
 
   [[nodiscard]] float quantile(std::uint16_t index) const { return table_[index]; }
 
-  /// Fills `out[0..count)` with independent N(0,1) samples drawn from `rng`.
+  /// Fills `out[0..count)` with independent N(0,1) samples drawn from `rng` (four per
+  /// 64-bit word; a count not a multiple of four discards the last word's rest).
   void fill(std::mt19937_64& rng, float* out, std::size_t count) const;
+  /// The same samples from the same seed, faster (the renderer's noise).
+  void fill(BlockMt19937_64& rng, float* out, std::size_t count) const;
 
  private:
   GaussianTable();
+  template <typename Engine>
+  void fill_from(Engine& rng, float* out, std::size_t count) const;
   std::array<float, kSize> table_{};
 };
 

@@ -49,12 +49,24 @@ double MeasurementSimulator::display_shift_at(double t_s) const {
   if (s.camera_step_px != 0.0 && t_s >= s.camera_step_time_s) {
     shift += s.camera_step_px;
   }
+  if (s.camera_thermal_drift_px != 0.0) {
+    shift += s.camera_thermal_drift_px * -std::expm1(-t_s / s.camera_thermal_tau_s);
+  }
   return shift;
 }
 
 double MeasurementSimulator::pointer_column_px(double position_incr, double display_shift_px) const {
   const auto& scale = params_.scene.scale;
   return scale.zero_px + display_shift_px + scale.sign * scale.px_per_incr * position_incr;
+}
+
+double MeasurementSimulator::true_pointer_image_x_px(double position_incr, double display_shift_px) const {
+  const SceneGeometry& geometry = renderer_.geometry();
+  if (!geometry.warped()) {
+    return pointer_column_px(position_incr, display_shift_px);
+  }
+  // Where the pointer's centre line crosses the middle of the pointer rows in the image.
+  return geometry.image_point({geometry.display_x_px(position_incr), geometry.pointer_mid_row_y()}, display_shift_px).x;
 }
 
 std::optional<SimulatedFrame> MeasurementSimulator::frame(std::int64_t sequence) const {
@@ -84,7 +96,7 @@ std::optional<SimulatedFrame> MeasurementSimulator::frame(std::int64_t sequence)
   f.true_t_s = t;
   f.true_position_incr = params_.signal.position_at(t);
   f.display_shift_px = display_shift_at(t);
-  f.true_pointer_x_px = pointer_column_px(f.true_position_incr, f.display_shift_px);
+  f.true_pointer_x_px = true_pointer_image_x_px(f.true_position_incr, f.display_shift_px);
   return f;
 }
 

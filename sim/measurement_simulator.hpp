@@ -19,8 +19,10 @@ struct SimulatedFrame {
   double t_s = 0.0;                 ///< the frame's timestamp as a camera reports it: true_t_s + its error
   double true_t_s = 0.0;            ///< true mid-exposure time since the first frame
   double true_position_incr = 0.0;  ///< u(true_t_s)
-  double true_pointer_x_px = 0.0;   ///< image column of the pointer at mid-exposure (incl. camera shift)
-  double display_shift_px = 0.0;    ///< camera shift at mid-exposure
+  /// Image column of the pointer at mid-exposure (incl. camera shift); with roll or lens
+  /// distortion, where its centre line crosses the middle row of the pointer rows.
+  double true_pointer_x_px = 0.0;
+  double display_shift_px = 0.0;  ///< camera shift at mid-exposure
 };
 
 class MeasurementSimulator {
@@ -42,12 +44,19 @@ class MeasurementSimulator {
   /// Renders `frame` into `out` (CV_8UC1, reused if already the right size).
   void render(const SimulatedFrame& frame, cv::Mat& out);
 
-  /// Image column of the pointer for a scale reading u and a camera shift.
+  /// Display column of the pointer for a scale reading u plus a camera shift (the image
+  /// column when there is neither roll nor distortion; FrameExposure::pointer_x_px).
   [[nodiscard]] double pointer_column_px(double position_incr, double display_shift_px) const;
 
- private:
+  /// SimulatedFrame::true_pointer_x_px for a scale reading u and a camera shift.
+  [[nodiscard]] double true_pointer_image_x_px(double position_incr, double display_shift_px) const;
+
+  /// The camera shift at time t (step, linear and thermal drift), px.
   [[nodiscard]] double display_shift_at(double t_s) const;
 
+  [[nodiscard]] const SceneGeometry& geometry() const { return renderer_.geometry(); }
+
+ private:
   SimulationParams params_;
   DisplayRenderer renderer_;
   std::int64_t nominal_frames_;

@@ -12,14 +12,24 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(OscillationModel, mean_incr, dri
 namespace gyrod::sim {
 
 NLOHMANN_JSON_SERIALIZE_ENUM(Polarity, {{Polarity::dark_on_bright, "dark"}, {Polarity::bright_on_dark, "bright"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(PointerKind, {{PointerKind::gaussian, "gaussian"},
+                                           {PointerKind::bar, "bar"},
+                                           {PointerKind::shadowed, "shadowed"}})
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ScaleGeometry, zero_px, px_per_incr, sign)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Graduation, error_incr, seed)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(LensDistortion, k1, k2, centre_dx_px, centre_dy_px)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Eyepiece, radius_px, centre_dx_px, centre_dy_px, edge_sigma_px,
+                                                rim_vignetting)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PointerShape, kind, bar_width_px, bar_edge_sigma_px, right_sigma_px,
+                                                shadow_depth, shadow_offset_px, shadow_sigma_px)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SceneParams, width_px, height_px, scale, digit_top_px, digit_height_px,
                                                 long_tick_top_px, short_tick_top_px, tick_bottom_px, pointer_top_px,
                                                 pointer_bottom_px, tick_sigma_px, tick_depth, pointer_sigma_px,
-                                                pointer_depth, digits, polarity, white_dn, black_dn, vignetting,
-                                                gradient, defocus_sigma_px, read_noise_dn, electrons_per_dn,
-                                                flicker_fraction, flicker_hz, jpeg_quality, camera_step_px,
-                                                camera_step_time_s, camera_drift_px_per_s)
+                                                pointer_depth, pointer_shape, graduation, digits, polarity, white_dn,
+                                                black_dn, vignetting, gradient, defocus_sigma_px, distortion, eyepiece,
+                                                read_noise_dn, electrons_per_dn, flicker_fraction, flicker_hz,
+                                                jpeg_quality, camera_step_px, camera_step_time_s, camera_drift_px_per_s,
+                                                camera_thermal_drift_px, camera_thermal_tau_s, camera_roll_rad)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TimingParams, fps, duration_s, exposure_s, jitter_s, timestamp_error_s,
                                                 drop_probability)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SimulationParams, signal, scene, timing, seed)
@@ -61,8 +71,10 @@ void check_round_trip(const nlohmann::json& patch, const nlohmann::json& parsed,
       check_round_trip(value, parsed.at(key), path.empty() ? key : path + "." + key);
     }
   } else if (patch.is_string() && patch != parsed) {
-    throw InputError("simulation parameter '" + path + "' = " + patch.dump() + " is not one of its values" +
-                     (path == "scene.polarity" ? " (\"dark\" or \"bright\")" : ""));
+    const char* values = path == "scene.polarity"             ? " (\"dark\" or \"bright\")"
+                         : path == "scene.pointer_shape.kind" ? " (\"gaussian\", \"bar\" or \"shadowed\")"
+                                                              : "";
+    throw InputError("simulation parameter '" + path + "' = " + patch.dump() + " is not one of its values" + values);
   }
 }
 
@@ -83,8 +95,8 @@ void apply_json(SimulationParams& params, const nlohmann::json& patch) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("simulation parameters: ") + e.what());
   }
-  // nlohmann maps an unknown enum string to the first value: a misspelt polarity would
-  // silently render the other scene. Every value must survive the round trip.
+  // nlohmann maps an unknown enum string to the first value: a misspelt polarity or
+  // pointer kind would silently render another scene. Every value must survive the round trip.
   check_round_trip(patch, to_json(parsed), "");
   params = parsed;
 }
