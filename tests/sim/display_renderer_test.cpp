@@ -359,6 +359,21 @@ TEST(DisplayRenderer, RejectsInconsistentScenes) {
   rejects([](SceneParams& s) { s.white_dn = 300.0; }, "white_dn");
   rejects([](SceneParams& s) { s.jpeg_quality = 101; }, "jpeg_quality");
   rejects([](SceneParams& s) { s.read_noise_dn = -1.0; }, "read_noise_dn");
+  // The field scenes (display_renderer_scenes_test.cpp).
+  rejects([](SceneParams& s) { s.eyepiece.radius_px = -1.0; }, "eyepiece.radius_px");
+  rejects([](SceneParams& s) { s.eyepiece.radius_px = 200.0, s.eyepiece.edge_sigma_px = 0.0; }, "edge_sigma_px");
+  rejects([](SceneParams& s) { s.eyepiece.rim_vignetting = 1.0; }, "rim_vignetting");
+  rejects([](SceneParams& s) { s.graduation.error_incr = -0.01; }, "graduation.error_incr");
+  rejects([](SceneParams& s) { s.distortion.k1 = -0.4; }, "distortion");
+  rejects([](SceneParams& s) { s.pointer_shape.kind = PointerKind::bar, s.pointer_shape.bar_width_px = 0.1; },
+          "bar_width_px");
+  rejects(
+      [](SceneParams& s) {
+        s.pointer_shape.kind = PointerKind::shadowed;
+        s.pointer_shape.shadow_depth = 0.6;  // with pointer_depth 0.5: more than all the light
+      },
+      "shadow_depth");
+  rejects([](SceneParams& s) { s.camera_thermal_tau_s = 0.0; }, "camera_thermal_tau_s");
 }
 
 }  // namespace

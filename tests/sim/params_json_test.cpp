@@ -22,6 +22,52 @@ TEST(ParamsJson, RoundTripsEveryField) {
   EXPECT_EQ(q.signal.main.omega_rad_s, 0.074801);
 }
 
+TEST(ParamsJson, RoundTripsTheFieldScenes) {
+  SimulationParams p;
+  p.scene.distortion = {.k1 = -0.07, .k2 = 0.01, .centre_dx_px = 12.5, .centre_dy_px = -3.0};
+  p.scene.eyepiece = {
+      .radius_px = 250.0, .centre_dx_px = 4.0, .centre_dy_px = -2.0, .edge_sigma_px = 3.0, .rim_vignetting = 0.25};
+  p.scene.graduation = {.error_incr = 0.015, .seed = 18446744073709551557ULL};
+  p.scene.pointer_shape.kind = PointerKind::shadowed;
+  p.scene.pointer_shape.shadow_offset_px = -2.0;
+  p.scene.camera_roll_rad = 0.01;
+  p.scene.camera_thermal_drift_px = 2.5;
+  p.scene.camera_thermal_tau_s = 240.0;
+  const nlohmann::json j = to_json(p);
+  SimulationParams q;
+  apply_json(q, j);
+  EXPECT_EQ(to_json(q), j);
+  EXPECT_EQ(j.at("scene").at("pointer_shape").at("kind"), "shadowed");
+  EXPECT_EQ(q.scene.graduation.seed, 18446744073709551557ULL);
+  EXPECT_EQ(q.scene.distortion.k1, -0.07);
+  EXPECT_EQ(q.scene.eyepiece.radius_px, 250.0);
+  EXPECT_EQ(q.scene.camera_thermal_tau_s, 240.0);
+  // The defaults are the issue-3 scenes: no distortion, no eyepiece, a Gaussian pointer.
+  const nlohmann::json d = to_json(SimulationParams{});
+  EXPECT_EQ(d.at("scene").at("distortion").at("k1"), 0.0);
+  EXPECT_EQ(d.at("scene").at("eyepiece").at("radius_px"), 0.0);
+  EXPECT_EQ(d.at("scene").at("pointer_shape").at("kind"), "gaussian");
+}
+
+TEST(ParamsJson, FieldSceneOverridesByPath) {
+  SimulationParams p;
+  apply_override(p, "scene.pointer_shape.kind=bar");
+  apply_override(p, "scene.distortion.k1=-0.05");
+  apply_override(p, "scene.graduation.seed=9");
+  EXPECT_EQ(p.scene.pointer_shape.kind, PointerKind::bar);
+  EXPECT_EQ(p.scene.distortion.k1, -0.05);
+  EXPECT_EQ(p.scene.graduation.seed, 9U);
+  try {
+    apply_override(p, "scene.pointer_shape.kind=triangle");
+    FAIL() << "accepted an unknown pointer kind";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("\"shadowed\""), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(p.scene.pointer_shape.kind, PointerKind::bar) << "a refused override changes nothing";
+  EXPECT_THROW(apply_override(p, "scene.graduation.seed=-1"), InputError);
+  EXPECT_THROW(apply_override(p, "scene.eyepiece.radius=3"), InputError);
+}
+
 TEST(ParamsJson, PatchKeepsOtherValues) {
   SimulationParams p;
   apply_json(p, nlohmann::json::parse(R"({"scene": {"read_noise_dn": 3.5}})"));
