@@ -1,6 +1,7 @@
 // gyrosim: writes a simulated gyro measurement to disk as an image-sequence directory
 // (docs/image-sequence.md) plus its ground truth:
 //   frames.csv (file,t)  000000.png ...  truth.csv (file,t,u_incr,x_px)  sim.json
+// Every scene parameter (docs/simulator.md) is reachable with --set and --params.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -73,6 +74,32 @@ gyrod::sim::SimulationParams build_params(const Options& o) {
   return p;
 }
 
+// The scene's field effects in words, for the summary (empty for the issue-3 scenes).
+std::string field_effects(const gyrod::sim::SceneParams& s) {
+  std::string out;
+  char item[160];
+  auto add = [&](const char* format, auto... values) {
+    std::snprintf(item, sizeof item, format, values...);
+    out += item;
+  };
+  if (s.distortion.k1 != 0.0 || s.distortion.k2 != 0.0) {
+    add(" distortion k1 %+.3f k2 %+.3f about centre %+.0f/%+.0f px;", s.distortion.k1, s.distortion.k2,
+        s.distortion.centre_dx_px, s.distortion.centre_dy_px);
+  }
+  if (s.eyepiece.radius_px > 0.0) add(" eyepiece circle r %.0f px;", s.eyepiece.radius_px);
+  if (s.camera_roll_rad != 0.0) add(" roll %.4f rad;", s.camera_roll_rad);
+  if (s.graduation.error_incr > 0.0) add(" graduation error <= %.3f incr;", s.graduation.error_incr);
+  if (s.pointer_shape.kind == gyrod::sim::PointerKind::bar) add(" bar pointer %.1f px;", s.pointer_shape.bar_width_px);
+  if (s.pointer_shape.kind == gyrod::sim::PointerKind::shadowed) add(" shadowed pointer;");
+  if (s.camera_step_px != 0.0) add(" camera step %+.2f px at %.0f s;", s.camera_step_px, s.camera_step_time_s);
+  if (s.camera_drift_px_per_s != 0.0) add(" drift %+.2e px/s;", s.camera_drift_px_per_s);
+  if (s.camera_thermal_drift_px != 0.0) {
+    add(" thermal drift %+.2f px (tau %.0f s);", s.camera_thermal_drift_px, s.camera_thermal_tau_s);
+  }
+  if (!out.empty()) out.pop_back();
+  return out;
+}
+
 int run(const Options& o) {
   const auto params = build_params(o);
   if (o.print_params) {
@@ -138,6 +165,10 @@ int run(const Options& o) {
       s.main.damping_per_s);
   std::printf("  pointer travelled %.3f .. %.3f incr; scale zero at %.2f px, %.4f px/incr, sign %+d\n", u_min, u_max,
               params.scene.scale.zero_px, params.scene.scale.px_per_incr, params.scene.scale.sign);
+  const std::string effects = field_effects(params.scene);
+  if (!effects.empty()) {
+    std::printf("  field effects:%s\n", effects.c_str());
+  }
   std::printf("  files: frames.csv, truth.csv, sim.json and the frames, in %s\n", o.out.c_str());
   return 0;
 }
@@ -151,7 +182,14 @@ int main(int argc, char** argv) {
       "  gyrosim --out /tmp/gyro --duration 120\n"
       "  gyrosim --out /tmp/tape --signal tape-zero --scene hard --format jpg\n"
       "  gyrosim --out /tmp/x --set scene.polarity=bright --set timing.drop_probability=0.01\n"
-      "  gyrosim --print-params     (every parameter, its value and unit in the name)"};
+      "  gyrosim --out /tmp/eye --set scene.distortion.k1=-0.06 --set scene.distortion.centre_dx_px=30 \\\n"
+      "          --set scene.eyepiece.radius_px=260          (barrel distortion seen through an eyepiece)\n"
+      "  gyrosim --out /tmp/knock --set scene.camera_step_px=2.5 --set scene.camera_step_time_s=450\n"
+      "  gyrosim --out /tmp/warm --set scene.camera_thermal_drift_px=3 --set scene.camera_thermal_tau_s=300\n"
+      "  gyrosim --out /tmp/bar --set scene.pointer_shape.kind=bar --set scene.graduation.error_incr=0.02\n"
+      "  gyrosim --print-params     (every parameter, its value and unit in the name)\n"
+      "The scene models (distortion, eyepiece, graduation error, pointer shapes, camera motion) and\n"
+      "what truth.csv means under them: docs/simulator.md."};
   Options o;
   app.add_option("-o,--out", o.out, "Output directory (created; must not hold a recording yet)");
   app.add_option("--signal", o.signal, "Signal preset: gyro (Table 2 gyro set) or tape-zero")

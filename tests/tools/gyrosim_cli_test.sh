@@ -72,4 +72,19 @@ PY
 python3 -c "
 import json,sys; p=json.load(open('$work/jpg/sim.json'))
 assert p['scene']['width_px']==1280 and p['signal']['mean_incr']==0.16707" || fail "jpg params"
+# Field scenes (docs/simulator.md): set by key, summarised, kept in sim.json, reproduced from it.
+"$gyrosim" --out "$work/field" --duration 0.2 -q --set scene.distortion.k1=-0.05 \
+  --set scene.distortion.centre_dx_px=20 --set scene.eyepiece.radius_px=255 \
+  --set scene.pointer_shape.kind=bar --set scene.graduation.error_incr=0.02 > "$work/stdout"
+grep -q "field effects: distortion k1 -0.050" "$work/stdout" || fail "field summary: $(cat "$work/stdout")"
+python3 -c "
+import json; p=json.load(open('$work/field/sim.json'))['scene']
+assert p['distortion']['k1']==-0.05 and p['eyepiece']['radius_px']==255
+assert p['pointer_shape']['kind']=='bar' and p['graduation']['error_incr']==0.02" || fail "field sim.json"
+"$gyrosim" --out "$work/field2" --duration 0.2 -q --params "$work/field/sim.json" > /dev/null
+cmp -s "$work/field/000003.png" "$work/field2/000003.png" || fail "sim.json does not reproduce the field scene"
+"$gyrosim" --out "$work/clean" --duration 0.2 -q > /dev/null
+cmp -s "$work/field/000003.png" "$work/clean/000003.png" && fail "the field scene rendered like the clean one"
+if "$gyrosim" --out "$work/bad4" --set scene.pointer_shape.kind=needle -q 2> "$work/err"; then fail "accepted kind=needle"; fi
+grep -q "scene.pointer_shape.kind" "$work/err" || fail "bad pointer kind message: $(cat "$work/err")"
 echo "gyrosim CLI: ok"
