@@ -15,7 +15,7 @@ using core::kSqrt2Pi;
 using core::normal_cdf;
 using core::normal_pdf;
 
-void require(bool condition, const std::string& message) {
+void require_shape(bool condition, const std::string& message) {
   if (!condition) {
     throw InputError("simulated scene: pointer_shape." + message);
   }
@@ -50,20 +50,22 @@ PointerProfile::PointerProfile(const SceneParams& scene) : kind_(scene.pointer_s
       reach_px_ = 7.0 * sigma_left_px_ + 1.0;
       break;
     case PointerKind::bar:
-      require(shape.bar_width_px >= 0.5 && shape.bar_width_px <= 50.0, "bar_width_px must be in [0.5, 50]");
-      require(shape.bar_edge_sigma_px > 0.05 && shape.bar_edge_sigma_px < 20.0,
-              "bar_edge_sigma_px must be in (0.05, 20)");
+      require_shape(shape.bar_width_px >= 0.5 && shape.bar_width_px <= 50.0, "bar_width_px must be in [0.5, 50]");
+      require_shape(shape.bar_edge_sigma_px > 0.05 && shape.bar_edge_sigma_px < 20.0,
+                    "bar_edge_sigma_px must be in (0.05, 20)");
       peak_scale_ = 1.0;
       reach_px_ = bar_half_width_px_ + 7.0 * edge_sigma_px_ + 1.0;
       break;
     case PointerKind::shadowed: {
       const double right = shape.right_sigma_px > 0.0 ? shape.right_sigma_px : sigma;
-      require(shape.right_sigma_px >= 0.0 && shape.right_sigma_px < 50.0,
-              "right_sigma_px must be in [0, 50) (0: as pointer_sigma_px)");
-      require(shape.shadow_sigma_px > 0.05 && shape.shadow_sigma_px < 50.0, "shadow_sigma_px must be in (0.05, 50)");
-      require(std::abs(shape.shadow_offset_px) < 50.0, "shadow_offset_px must be in (-50, 50)");
-      require(shape.shadow_depth >= 0.0 && scene.pointer_depth > 0.0 && scene.pointer_depth + shape.shadow_depth <= 1.0,
-              "shadow_depth must be >= 0 with pointer_depth > 0 and pointer_depth + shadow_depth <= 1");
+      require_shape(shape.right_sigma_px >= 0.0 && shape.right_sigma_px < 50.0,
+                    "right_sigma_px must be in [0, 50) (0: as pointer_sigma_px)");
+      require_shape(shape.shadow_sigma_px > 0.05 && shape.shadow_sigma_px < 50.0,
+                    "shadow_sigma_px must be in (0.05, 50)");
+      require_shape(std::abs(shape.shadow_offset_px) < 50.0, "shadow_offset_px must be in (-50, 50)");
+      require_shape(
+          shape.shadow_depth >= 0.0 && scene.pointer_depth > 0.0 && scene.pointer_depth + shape.shadow_depth <= 1.0,
+          "shadow_depth must be >= 0 with pointer_depth > 0 and pointer_depth + shadow_depth <= 1");
       sigma_right_px_ = std::hypot(right, d);
       // Each flank widened by the defocus, the peak lowered so that the area is kept.
       peak_scale_ = (sigma + right) / (sigma_left_px_ + sigma_right_px_);

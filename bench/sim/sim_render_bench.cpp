@@ -1,5 +1,7 @@
 // Simulator speed (issue 2): frames rendered per second on one core, 640x480 and
 // 1280x720, clean and hard scenes. Target: >= 500 frames/s at 640x480 (clean).
+// Issue 11's field scenes: a bar pointer, distortion with an eyepiece and roll (warped,
+// still camera), and distortion with drift (the scale layer rebuilt every frame).
 #include <benchmark/benchmark.h>
 
 #include "sim/measurement_simulator.hpp"
@@ -49,7 +51,33 @@ void BM_render_1280x720_clean(benchmark::State& state) {
   render_frames(state, p);
 }
 
+void BM_render_640x480_bar_pointer(benchmark::State& state) {
+  SimulationParams p;
+  p.scene.pointer_shape.kind = gyrod::sim::PointerKind::bar;
+  render_frames(state, p);
+}
+
+void BM_render_640x480_distortion_eyepiece_roll(benchmark::State& state) {
+  SimulationParams p;
+  p.scene.distortion.k1 = -0.1;
+  p.scene.distortion.centre_dx_px = 40.0;
+  p.scene.distortion.centre_dy_px = -30.0;
+  p.scene.eyepiece.radius_px = 260.0;
+  p.scene.camera_roll_rad = 0.02;
+  render_frames(state, p);
+}
+
+void BM_render_640x480_distortion_drift(benchmark::State& state) {
+  SimulationParams p;
+  p.scene.distortion.k1 = 0.1;
+  p.scene.camera_drift_px_per_s = 0.01;
+  render_frames(state, p);
+}
+
 BENCHMARK(BM_render_640x480_clean)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_render_640x480_bar_pointer)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_render_640x480_distortion_eyepiece_roll)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_render_640x480_distortion_drift)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_render_640x480_hard)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_render_640x480_clean_shot_noise_defocus_drift)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_render_1280x720_clean)->Unit(benchmark::kMillisecond);
