@@ -75,7 +75,9 @@ struct Chain {
 
 // The surveyor's configuration: [scale] (proposed by calibrate_scale, or the truth), the
 // pointer rows and polarity they set, everything else gyrod's defaults; mapped by the
-// daemon's own functions so that new keys and defaults arrive here unchanged.
+// daemon's own functions so that new keys and defaults (e.g. scale.mode) arrive here
+// unchanged. A key the surveyor would paste from gyroctl calibrate-scale's proposal
+// (e.g. scale.tick_rows, once the config has it) belongs here too.
 Chain make_chain(const gyrod::core::readout::ScaleConfig& scale, const gyrod::sim::SceneParams& scene,
                  gyrod::config::MeasurementKind kind, double fps) {
   gyrod::config::Config config;
