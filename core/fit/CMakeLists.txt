@@ -11,6 +11,9 @@ target_sources(gyrod_core PRIVATE
   least_squares.cpp
   overtone_search.cpp
   estimate_report.cpp
+  kind_check.cpp
+  residual_statistics.cpp
+  rejection_runs.cpp
   batch_fit.cpp
   time_to_target.cpp
   incremental_fitter.cpp

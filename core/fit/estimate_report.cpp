@@ -1,7 +1,11 @@
 #include "core/fit/estimate_report.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+
+#include "core/fit/kind_check.hpp"
 
 namespace gyrod::core::fit {
 
@@ -13,6 +17,22 @@ std::string_view to_string(FitState state) {
       return "estimating";
     case FitState::converged:
       return "converged";
+    case FitState::suspect:
+      return "suspect";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(FitEventKind kind) {
+  switch (kind) {
+    case FitEventKind::rejected_run:
+      return "rejected_run";
+    case FitEventKind::rejected_run_end:
+      return "rejected_run_end";
+    case FitEventKind::suspect:
+      return "suspect";
+    case FitEventKind::suspect_end:
+      return "suspect_end";
   }
   return "unknown";
 }
@@ -67,6 +87,9 @@ DeterminationLimits DeterminationLimits::relaxed(double factor) const {
 void clear_to_acquiring(FitEstimate& out, std::int64_t used, std::int64_t invalid, double span_s) {
   out.state = FitState::acquiring;
   out.mean_incr.reset();
+  out.mean_sigma_stat_incr.reset();
+  out.mean_sigma_sys_incr.reset();
+  out.likely_kind.reset();
   out.omega_rad_s.reset();
   out.amplitude_incr.reset();
   out.damping_per_s.reset();
@@ -116,6 +139,14 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out, con
   const double period = 2.0 * std::numbers::pi / x[iw];
   if (!config.omega_prior_rad_s && !(period <= config.nominal_period_s * limits.period_range_factor &&
                                      period >= config.nominal_period_s / limits.period_range_factor)) {
+    if (const auto hint = kind_for_period(period, fit.span_s, config)) {
+      // The wrong kind (issue 11): say which kind the data look like.
+      std::array<char, 160> words{};
+      describe(*hint, config, words.data(), words.size());
+      set_criterion(out, "acquiring: %s", words.data());
+      if (hint->confirmed) out.likely_kind = hint->kind;
+      return;
+    }
     set_criterion(out, "acquiring: fitted period %.3g s is not within %.3g..%.3g s (nominal_period_s / %g .. x %g)",
                   period, config.nominal_period_s / limits.period_range_factor,
                   config.nominal_period_s * limits.period_range_factor, limits.period_range_factor,
@@ -160,28 +191,52 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out, con
     return;
   }
 
-  out.mean_incr = b;
-  out.omega_rad_s = param(x, c, iw);
-  out.damping_per_s = param(x, c, il);
-  out.amplitude_incr = amp;
-  out.phase_rad = phase_of(x, c, ic, is);
-  if (m.has_drift()) out.drift_incr_per_s = param(x, c, m.index(Param::drift));
+  // The reported sigmas: the statistical ones inflated for residual correlation, the
+  // mean's with its systematic part in quadrature (docs/fitter.md, "Checks").
+  const double k = std::max(1.0, fit.sigma_inflation);
+  const auto inflated = [k](ParameterEstimate e) {
+    e.sigma *= k;
+    return e;
+  };
+  const double stat = b.sigma * k;
+  const double sys = std::max(0.0, fit.systematic_sigma_incr);
+  const double total = std::hypot(stat, sys);
+  out.mean_incr = ParameterEstimate{b.value, total};
+  out.mean_sigma_stat_incr = stat;
+  out.mean_sigma_sys_incr = sys;
+  out.omega_rad_s = inflated(param(x, c, iw));
+  out.damping_per_s = inflated(param(x, c, il));
+  out.amplitude_incr = inflated(amp);
+  out.phase_rad = inflated(phase_of(x, c, ic, is));
+  if (m.has_drift()) out.drift_incr_per_s = inflated(param(x, c, m.index(Param::drift)));
   if (m.has_overtone()) {
     const int oc = m.index(Param::over_cos);
     const int os = m.index(Param::over_sin);
     const ParameterEstimate a2 = amplitude_of(x, c, oc, os);
     if (a2.value >= limits.min_overtone_snr * a2.sigma) {
-      out.overtone = OvertoneEstimate{a2, param(x, c, m.index(Param::over_damping)),
-                                      param(x, c, m.index(Param::over_omega)), phase_of(x, c, oc, os)};
+      out.overtone =
+          OvertoneEstimate{inflated(a2), inflated(param(x, c, m.index(Param::over_damping))),
+                           inflated(param(x, c, m.index(Param::over_omega))), inflated(phase_of(x, c, oc, os))};
     }
   }
-  if (b.sigma <= config.target_mean_sigma_incr) {
+  // What the total is made of, when it is more than the white-noise sigma.
+  std::array<char, 96> parts{};
+  if (k > 1.0 || sys > 0.0) {
+    std::snprintf(parts.data(), parts.size(), " (statistical %.2e, x%.2f for correlated residuals; systematic %.2e)",
+                  stat, k, sys);
+  }
+  const double target = config.target_mean_sigma_incr;
+  if (total <= target) {
     out.state = FitState::converged;
     out.time_to_target_s = 0.0;
-    set_criterion(out, "converged: sigma_b %.2e incr <= target %.2e incr", b.sigma, config.target_mean_sigma_incr);
+    set_criterion(out, "converged: sigma_b %.2e incr <= target %.2e incr%s", total, target, parts.data());
+  } else if (sys >= target) {
+    out.state = FitState::estimating;
+    set_criterion(out, "estimating: sigma_b %.2e incr > target %.2e incr: its systematic part alone is %.2e%s", total,
+                  target, sys, parts.data());
   } else {
     out.state = FitState::estimating;
-    set_criterion(out, "estimating: sigma_b %.2e incr > target %.2e incr", b.sigma, config.target_mean_sigma_incr);
+    set_criterion(out, "estimating: sigma_b %.2e incr > target %.2e incr%s", total, target, parts.data());
   }
 }
 

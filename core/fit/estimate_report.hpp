@@ -50,6 +50,10 @@ struct SolvedFit {
   bool settled = true;  ///< the solver has converged (not mid-way in a damped search)
   /// Box's (1971) second-order estimate of the least-squares bias of x; nullopt: unknown.
   std::optional<ParamVector> bias;
+  /// Factor on every reported statistical sigma (residual correlation: sqrt(N / N_eff)).
+  double sigma_inflation = 1.0;
+  /// The systematic part of sigma_b (does not average down), added in quadrature.
+  double systematic_sigma_incr = 0.0;
 };
 
 /// Standard deviation of A and phi from the covariance of (a1, a2).
@@ -58,6 +62,9 @@ struct SolvedFit {
 [[nodiscard]] ParameterEstimate phase_of(const ParamVector& x, const ParamMatrix& cov, int cos_index, int sin_index);
 
 /// Fills every field of `out` (state, criterion, parameters, counts); never allocates.
+/// The reported sigmas are the covariance's times fit.sigma_inflation; sigma_b is the
+/// total sqrt(stat^2 + sys^2), and "converged" is decided on it. `checks` and `event`
+/// are left as they are (the caller's).
 void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out,
             const DeterminationLimits& limits = DeterminationLimits{});
 

@@ -51,6 +51,7 @@ FitConfig FitConfig::defaults_for(MeasurementKind kind) {
       c.nominal_period_s = 2.0 * std::numbers::pi / 9.637;
       c.fit_drift = true;
       c.fit_overtone = false;
+      c.check_residuals = false;
       break;
   }
   return c;
@@ -87,6 +88,17 @@ void validate(const FitConfig& c) {
     require(positive_finite(c.damping_prior_per_s->sigma), "damping prior sigma", "must be > 0 (1/s)");
   }
   require(positive_finite(c.target_mean_sigma_incr), "target_mean_sigma_incr", "must be > 0 incr");
+  require(std::isfinite(c.suspect_chi2_per_dof) && c.suspect_chi2_per_dof > 1.0, "suspect_chi2_per_dof",
+          "must be > 1 (chi-square per degree of freedom)");
+  require(std::isfinite(c.suspect_block_variance_ratio) && c.suspect_block_variance_ratio > 1.0,
+          "suspect_block_variance_ratio", "must be > 1");
+  require(positive_finite(c.rejection_window_s) && c.rejection_window_s <= 3600.0, "rejection_window_s",
+          "must be in (0, 3600] s");
+  require(std::isfinite(c.suspect_rejected_fraction) && c.suspect_rejected_fraction > 0.0 &&
+              c.suspect_rejected_fraction <= 1.0,
+          "suspect_rejected_fraction", "must be in (0, 1]");
+  require(positive_finite(c.rejected_run_s) && c.rejected_run_s <= c.rejection_window_s, "rejected_run_s",
+          "must be in (0, rejection_window_s] s");
   require(std::isfinite(c.expected_duration_s) && c.expected_duration_s >= 0.0 && c.expected_duration_s <= 48 * 3600.0,
           "expected_duration_s", "must be in [0, 48 h]");
   require(positive_finite(c.expected_frame_rate_hz) && c.expected_frame_rate_hz <= 1000.0, "expected_frame_rate_hz",

@@ -50,7 +50,19 @@ struct FitConfig {
   std::optional<Prior> omega_prior_rad_s;    ///< w of the main oscillation
   std::optional<Prior> damping_prior_per_s;  ///< lam of the main oscillation
 
-  double target_mean_sigma_incr = 1e-3;  ///< "converged" once sigma_b is at or below this
+  double target_mean_sigma_incr = 1e-3;  ///< "converged" once sigma_b (the total) is at or below this
+
+  /// Checks of the fit against the data (docs/fitter.md, "Checks"). A failed check makes
+  /// the state "suspect" (never "converged") with the reason in words.
+  /// Residual chi-square against the readout's sigma and residual whiteness (batch
+  /// means). Off for tracking, whose known slow wander of the operator's following stays
+  /// in the residual (docs/fitter.md, "Known limits") and hardly touches w2K.
+  bool check_residuals = true;
+  double suspect_chi2_per_dof = 4.0;           ///< residual variance over the readout's sigma^2
+  double suspect_block_variance_ratio = 16.0;  ///< residual block means this much above white noise
+  double rejection_window_s = 10.0;            ///< the recent window of the robust loss's rejections
+  double suspect_rejected_fraction = 0.5;      ///< share of that window's frames rejected: a rejected run
+  double rejected_run_s = 2.0;                 ///< rejected frames in a row for this long: a rejected run
 
   /// Capacity reserved up front so that no frame allocates: the run length planned for.
   /// Longer runs work; each further 8192 samples then cost one allocation (docs/fitter.md).

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <string_view>
 
+#include "core/error.hpp"
 #include "core/fit/estimate_report.hpp"
 #include "core/fit/normal_solve.hpp"
 #include "core/fit/overtone_search.hpp"
@@ -24,6 +27,23 @@ constexpr double kEnterMove = 0.5;  // sigma per frame
 constexpr double kStayMove = 1.0;
 constexpr int kSteadyFrames = 25;
 constexpr std::int64_t kSearchBudget = 4096;
+// Checks (docs/fitter.md, "Checks").
+constexpr double kChi2Leave = 0.75;       // a failing chi-square check passes again below 0.75 x its limit
+constexpr double kWhitenessLeave = 0.6;   // likewise the block-variance ratio
+constexpr double kWhitenessMinZ = 5.0;    // and it must be that many standard errors above 1
+constexpr double kBlocksPerPeriod = 256;  // the shortest block: 1/256 of the nominal period ...
+constexpr double kMinFramesPerBlock = 4;  // ... and at least 4 frames
+
+// The parts, one after the other, into `out`, truncated to fit (NUL-terminated).
+void put_text(FitText& out, std::initializer_list<std::string_view> parts) {
+  std::size_t n = 0;
+  for (const std::string_view part : parts) {
+    const std::size_t k = std::min(part.size(), out.size() - 1 - n);
+    std::copy_n(part.data(), k, out.data() + n);
+    n += k;
+  }
+  out[n] = '\0';
+}
 
 std::int64_t reserve_for(const FitConfig& c) {
   validate(c);  // before anything is allocated
@@ -37,9 +57,18 @@ IncrementalFitter::IncrementalFitter(const FitConfig& config) : config_(config),
   overtone_r_incr_.reserve(kOvertoneWindow);
   clear_to_acquiring(estimate_, 0, 0, 0.0);
   set_criterion(estimate_, "acquiring: no samples yet");
+  rejections_.configure(config_.rejection_window_s, config_.rejected_run_s, config_.suspect_rejected_fraction);
 }
 
-SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr) {
+void IncrementalFitter::set_systematic_sigma_incr(double sigma_incr) {
+  if (!(std::isfinite(sigma_incr) && sigma_incr >= 0.0)) {
+    throw InputError("fit: systematic sigma " + std::to_string(sigma_incr) + " incr: must be finite and >= 0");
+  }
+  systematic_sigma_incr_ = sigma_incr;
+}
+
+SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr, double sigma_incr) {
+  estimate_.event.reset();
   if (!std::isfinite(t_s) || !std::isfinite(position_incr)) {
     estimate_.samples_invalid = ++invalid_;
     return SampleOutcome::not_finite;
@@ -55,7 +84,9 @@ SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr) {
     first_intervals_s_[static_cast<std::size_t>(intervals_seen_++)] = t_s - last_t_s_;
   }
   last_t_s_ = t_s;
-  store_.push(t_s, position_incr);
+  const bool sigma_known = std::isfinite(sigma_incr) && sigma_incr > 0.0;
+  store_.push(t_s, position_incr,
+              sigma_known ? static_cast<float>(sigma_incr) : std::numeric_limits<float>::quiet_NaN());
 
   if (bins_ready_) {
     bins_.add(t_s, position_incr);
@@ -64,12 +95,49 @@ SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr) {
     std::array<double, 32> sorted = first_intervals_s_;
     std::nth_element(sorted.begin(), sorted.begin() + 16, sorted.end());
     frame_interval_s_ = sorted[16];
+    if (config_.check_residuals) {
+      base_block_s_ = std::max(config_.nominal_period_s / kBlocksPerPeriod, kMinFramesPerBlock * frame_interval_s_);
+    }
     bins_.reset(start_bin_length_s(config_.nominal_period_s, frame_interval_s_), first_t_s_);
     for (std::int64_t i = 0; i <= n; ++i) bins_.add(store_.t(i), store_.u(i));
     bins_ready_ = true;
   }
 
-  if (have_active_) add_to_pass(active(), n, false);
+  if (have_active_) {
+    add_to_pass(active(), n, false);
+    if (store_.flag(n) == SampleFlag::rejected) store_.mark_rejected_on_arrival(n);
+  }
+  switch (rejections_.add(store_, n, determined_once_)) {
+    case RejectionRuns::Change::started: {
+      std::array<char, 160> m{};
+      std::snprintf(m.data(), m.size(),
+                    "the robust loss rejects the frames since t = %.1f s (%lld frames): the readout left the "
+                    "fitted swing (camera knocked? pointer misread?)",
+                    rejections_.run_start_s(), static_cast<long long>(rejections_.run_frames()));
+      queue_event(FitEventKind::rejected_run, rejections_.run_start_s(), rejections_.run_frames(), m.data());
+      break;
+    }
+    case RejectionRuns::Change::ended: {
+      std::array<char, 160> m{};
+      std::snprintf(m.data(), m.size(), "frames fit the swing again after %lld rejected from t = %.1f to %.1f s",
+                    static_cast<long long>(rejections_.run_frames()), rejections_.run_start_s(),
+                    rejections_.run_last_rejected_s());
+      queue_event(FitEventKind::rejected_run_end, rejections_.run_start_s(), rejections_.run_frames(), m.data());
+      break;
+    }
+    case RejectionRuns::Change::none:
+      break;
+  }
+  if (!determined_once_ && bins_ready_ &&
+      (bins_.bin_s() != bin_s_at_last_kind_check_ ||
+       bins_.size() >= std::max(bins_at_last_kind_check_ + 1, static_cast<int>(1.1 * bins_at_last_kind_check_)))) {
+    // The wrong kind (issue 11): what the data look like, while they fit no swing of this kind.
+    bins_at_last_kind_check_ = bins_.size();
+    bin_s_at_last_kind_check_ = bins_.bin_s();
+    // A hint stays until a check finds another (a check on an arc of a slow swing may
+    // find none for a while).
+    if (const auto hint = kind_from_bins(bins_, t_s - first_t_s_, config_)) kind_hint_ = hint;
+  }
   if (!have_active_ && !background().running) try_start();
   if (have_active_ && solved_) try_other_basin();
   // While the fit searches (early, or after a jump), passes run at up to kSearchBudget
@@ -81,7 +149,23 @@ SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr) {
   if (have_active_ && !solve_active()) reset_fit();
   maybe_find_overtone();
   update_report();
+  if (pending_event_count_ > 0) {  // one event per sample; the rest follow
+    estimate_.event = pending_events_[0];
+    std::move(pending_events_.begin() + 1, pending_events_.begin() + pending_event_count_, pending_events_.begin());
+    --pending_event_count_;
+  }
   return SampleOutcome::accepted;
+}
+
+void IncrementalFitter::queue_event(FitEventKind kind, double since_t_s, std::int64_t frames,
+                                    std::string_view message) {
+  if (pending_event_count_ == static_cast<int>(pending_events_.size())) return;  // 4 in one sample: never
+  FitEvent& e = pending_events_[static_cast<std::size_t>(pending_event_count_++)];
+  e.kind = kind;
+  e.t_s = last_t_s_;
+  e.since_t_s = since_t_s;
+  e.frames = frames;
+  put_text(e.message, {message});
 }
 
 void IncrementalFitter::add_to_pass(Pass& pass, std::int64_t i, bool with_compare) {
@@ -95,6 +179,7 @@ void IncrementalFitter::add_to_pass(Pass& pass, std::int64_t i, bool with_compar
   } else {
     pass.sums.add(row.data(), r, v.weight, v.loss);
     store_.set_flag(i, v.weight < 1.0 ? SampleFlag::downweighted : SampleFlag::used);
+    pass.residuals.add(t, v.weight * r, store_.sigma(i));
   }
   pass.scale.add(std::abs(r));
   if (with_compare) pass.compare_cost += pass.compare(r).loss;
@@ -119,6 +204,7 @@ void IncrementalFitter::start_pass(Pass& pass, const FitModel& model, const Para
   pass.sums.reset(model.size());
   pass.compare_cost = 0.0;
   pass.scale.clear();
+  pass.residuals.reset(first_t_s_, base_block_s_);
   pass.cursor = 0;
   pass.running = true;
   pass.candidate = false;
@@ -301,6 +387,9 @@ void IncrementalFitter::reset_fit() {
   steady_frames_ = 0;
   predicted_time_s_.reset();
   restarted_ = true;
+  have_residual_check_ = false;
+  chi2_failing_ = false;
+  whiteness_failing_ = false;
   // Retry once more bins have arrived.
   bins_at_last_try_ = bins_.size();
   bin_s_at_last_try_ = bins_.bin_s();
@@ -451,6 +540,7 @@ void IncrementalFitter::maybe_find_overtone() {
 }
 
 void IncrementalFitter::update_report() {
+  const bool was_suspect = estimate_.state == FitState::suspect;
   const double span = store_.size() > 0 ? last_t_s_ - first_t_s_ : 0.0;
   if (!have_active_ || !solved_) {
     clear_to_acquiring(estimate_, store_.size(), invalid_, span);
@@ -468,6 +558,8 @@ void IncrementalFitter::update_report() {
                                                  : to_string(start_failure_);
       set_criterion(estimate_, "acquiring: %.*s (span %.0f s)", static_cast<int>(reason.size()), reason.data(), span);
     }
+    describe_acquiring_kind();
+    apply_checks(was_suspect);
     return;
   }
   Pass& act = active();
@@ -499,14 +591,28 @@ void IncrementalFitter::update_report() {
   steady_frames_ = steady ? steady_frames_ + 1 : 0;
   f.settled = determined_once_ ? steady : steady_frames_ >= kSteadyFrames;
   f.bias = bias_;
+  update_checks();
+  f.sigma_inflation = have_residual_check_ ? std::sqrt(residual_check_.variance_inflation) : 1.0;
+  f.systematic_sigma_incr = systematic_sigma_incr_;
   static const DeterminationLimits entering;
   static const DeterminationLimits staying = entering.relaxed(1.5);
   report(f, config_, estimate_, determined_once_ ? staying : entering);
+  if (estimate_.state == FitState::acquiring) describe_acquiring_kind();
+  apply_checks(was_suspect);
   determined_once_ = estimate_.state != FitState::acquiring;
   if (estimate_.state != FitState::estimating) {
     predicted_time_s_.reset();
     return;
   }
+  // The target of the statistical sigma (white, as the prediction projects it) that
+  // makes the total reach the target; none if the systematic part alone exceeds it.
+  const double target = config_.target_mean_sigma_incr;
+  if (!(systematic_sigma_incr_ < target)) {
+    predicted_time_s_.reset();
+    return;
+  }
+  const double white_target =
+      std::sqrt(target * target - systematic_sigma_incr_ * systematic_sigma_incr_) / std::max(1.0, f.sigma_inflation);
   const std::int64_t n = store_.size();
   if (!predicted_time_s_ || n >= next_prediction_) {
     next_prediction_ = n + kPredictEvery;
@@ -517,11 +623,94 @@ void IncrementalFitter::update_report() {
     in.noise_sigma_incr = std::sqrt(noise_variance());
     in.sample_rate_hz = span > 0.0 ? static_cast<double>(act.sums.used()) / span : 0.0;
     in.t_now_s = last_t_s_;
-    in.target_sigma_incr = config_.target_mean_sigma_incr;
+    in.target_sigma_incr = white_target;
     predicted_time_s_ = predict_time_to_target(in);
     predicted_at_s_ = last_t_s_;
   }
   if (predicted_time_s_) estimate_.time_to_target_s = std::max(0.0, *predicted_time_s_ - (last_t_s_ - predicted_at_s_));
+}
+
+void IncrementalFitter::update_checks() {
+  // The active pass covers every sample (it takes each new one), at its linearisation
+  // point; once the solver has settled that point is within about a sigma of the
+  // estimate, and the residuals there are the model's misfit.
+  if (!config_.check_residuals || !settled_) return;
+  const FitModel& m = active().model;
+  const int slow = m.size() - (m.has_overtone() ? 4 : 0);
+  residual_check_ = evaluate_residuals(active().residuals, m.size(), slow);
+  have_residual_check_ = true;
+  if (const auto& chi2 = residual_check_.chi2_per_dof) {
+    chi2_failing_ = *chi2 >= (chi2_failing_ ? kChi2Leave : 1.0) * config_.suspect_chi2_per_dof;
+  }
+  if (const auto& ratio = residual_check_.block_variance_ratio) {
+    const double limit = config_.suspect_block_variance_ratio;
+    whiteness_failing_ = whiteness_failing_ ? *ratio >= kWhitenessLeave * limit
+                                            : *ratio >= limit && residual_check_.block_z >= kWhitenessMinZ;
+  }
+}
+
+void IncrementalFitter::apply_checks(bool was_suspect) {
+  FitChecks& c = estimate_.checks;
+  c = FitChecks{};
+  if (rejections_.window_frames() > 0) c.rejected_recent_fraction = rejections_.fraction();
+  const bool determined = estimate_.state == FitState::estimating || estimate_.state == FitState::converged;
+  if (determined && have_residual_check_) {
+    c.chi2_per_dof = residual_check_.chi2_per_dof;
+    c.block_variance_ratio = residual_check_.block_variance_ratio;
+    if (residual_check_.block_variance_ratio) c.block_s = residual_check_.block_s;
+    c.sigma_inflation = std::sqrt(residual_check_.variance_inflation);
+  }
+  const bool run = determined && rejections_.active();
+  const bool chi2 = determined && have_residual_check_ && chi2_failing_;
+  const bool white = determined && have_residual_check_ && whiteness_failing_;
+  if (run || chi2 || white) {
+    estimate_.state = FitState::suspect;
+    estimate_.time_to_target_s.reset();
+    const double sigma_b = estimate_.mean_incr ? estimate_.mean_incr->sigma : 0.0;
+    if (run) {
+      set_criterion(estimate_,
+                    "suspect: the robust loss rejects the frames since t = %.1f s (%.0f %% of the last %.0f s): the "
+                    "readout left the fitted swing (camera knocked? misreads?); sigma_b %.2e incr",
+                    rejections_.run_start_s(), 100.0 * rejections_.fraction(), config_.rejection_window_s, sigma_b);
+    } else if (chi2) {
+      set_criterion(estimate_,
+                    "suspect: residuals %.2g x the readout's sigma (chi2/dof %.3g >= %.3g): the model does not fit "
+                    "the data (camera drifting? a step?); sigma_b %.2e incr",
+                    std::sqrt(*c.chi2_per_dof), *c.chi2_per_dof, config_.suspect_chi2_per_dof, sigma_b);
+    } else {
+      set_criterion(estimate_,
+                    "suspect: residuals correlated: block means of %.3g s scatter %.3g x white noise (>= %.3g): the "
+                    "model does not fit the data (camera drifting?); sigma_b %.2e incr, x%.2f",
+                    c.block_s.value_or(0.0), c.block_variance_ratio.value_or(0.0), config_.suspect_block_variance_ratio,
+                    sigma_b, c.sigma_inflation);
+    }
+  }
+  const bool suspect = estimate_.state == FitState::suspect;
+  if (suspect && !run && !suspect_announced_) {
+    queue_event(FitEventKind::suspect, last_t_s_, 0, estimate_.criterion.data());
+    suspect_announced_ = true;
+  } else if (!suspect && suspect_announced_) {
+    FitText m{};
+    put_text(m, {"the checks pass again: ", estimate_.criterion_text()});
+    queue_event(FitEventKind::suspect_end, last_t_s_, 0, m.data());
+    suspect_announced_ = false;
+  }
+  (void)was_suspect;
+}
+
+void IncrementalFitter::describe_acquiring_kind() {
+  if (estimate_.likely_kind || !kind_hint_) return;
+  const std::string_view own(estimate_.criterion.data());
+  if (own.find("swing") != std::string_view::npos) return;  // the fit's own period told it already
+  // "acquiring: <what the data look like>; <the fit's own reason>"
+  const FitText reason = estimate_.criterion;
+  constexpr std::string_view prefix = "acquiring: ";
+  const std::string_view text(reason.data());
+  const std::string_view rest = text.starts_with(prefix) ? text.substr(prefix.size()) : text;
+  std::array<char, 160> words{};
+  describe(*kind_hint_, config_, words.data(), words.size());
+  put_text(estimate_.criterion, {prefix, words.data(), "; ", rest});
+  if (kind_hint_->confirmed) estimate_.likely_kind = kind_hint_->kind;
 }
 
 FitEstimate IncrementalFitter::final_summary() {

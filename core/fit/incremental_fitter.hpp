@@ -2,7 +2,7 @@
 // The live fit: one sample in per frame, a running estimate out per frame, with work and
 // memory per frame bounded however long the measurement runs (docs/fitter.md).
 //
-// Scheme. Every sample is stored (17 bytes). The estimate is one Gauss-Newton step from
+// Scheme. Every sample is stored (21 bytes). The estimate is one Gauss-Newton step from
 // a linearisation point x0, solved from moment sums (NormalEquations) that grow by one
 // sample per frame. In the background a second set of sums is built at a newer point
 // x1 = the current estimate, a bounded number of stored samples per frame; when it has
@@ -14,9 +14,16 @@
 // linear prediction (44)-(47) on bin means (or from the priors), rechecked against other
 // basins during the first period; the overtone is found in the residual spectrum once
 // the main fit has settled, then fitted jointly.
+//
+// Checks (docs/fitter.md, "Checks"). The passes also accumulate the residuals' chi-square
+// against the readout's sigma and their block means (batch means: correlated residuals
+// inflate the sigmas honestly); the arrivals the robust loss rejects are watched for
+// runs. A failed check makes the state "suspect", with the reason, and runs and suspect
+// states are events (FitEstimate::event).
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -24,8 +31,11 @@
 #include "core/fit/fit_config.hpp"
 #include "core/fit/fit_estimate.hpp"
 #include "core/fit/fit_model.hpp"
+#include "core/fit/kind_check.hpp"
 #include "core/fit/least_squares.hpp"
 #include "core/fit/normal_equations.hpp"
+#include "core/fit/rejection_runs.hpp"
+#include "core/fit/residual_statistics.hpp"
 #include "core/fit/robust_loss.hpp"
 #include "core/fit/sample_store.hpp"
 #include "core/fit/start_values.hpp"
@@ -45,8 +55,16 @@ class IncrementalFitter {
   /// Throws InputError (naming the field) if the config is invalid.
   explicit IncrementalFitter(const FitConfig& config);
 
-  /// t from the real timestamps (seconds, increasing; gaps and jitter are normal).
-  SampleOutcome add_sample(double t_s, double position_incr);
+  /// t from the real timestamps (seconds, increasing; gaps and jitter are normal);
+  /// `sigma_incr`: the readout's 1-sigma of this position, NaN (or absent, or <= 0) when
+  /// not known. It does not weight the fit; the residual check compares with it.
+  SampleOutcome add_sample(double t_s, double position_incr,
+                           double sigma_incr = std::numeric_limits<double>::quiet_NaN());
+
+  /// The systematic part of sigma_b from outside the fit (the readout's scale-map
+  /// uncertainty at the mean, ...), in incr, from the next estimate on. Throws
+  /// InputError unless finite and >= 0.
+  void set_systematic_sigma_incr(double sigma_incr);
 
   /// The running estimate after the last sample.
   [[nodiscard]] const FitEstimate& estimate() const { return estimate_; }
@@ -82,6 +100,7 @@ class IncrementalFitter {
     bool with_bias = false;
     ParamMatrix bias_covariance;
     ParamVector bias_sum;
+    ResidualStatistics residuals;  ///< chi-square and block means at x0 (the checks)
   };
 
   void add_to_pass(Pass& pass, std::int64_t i, bool with_compare);
@@ -98,6 +117,10 @@ class IncrementalFitter {
   [[nodiscard]] double bin_cost(const FitModel& model, const ParamVector& x) const;
   void maybe_find_overtone();
   void update_report();
+  void update_checks();
+  void apply_checks(bool was_suspect);
+  void describe_acquiring_kind();
+  void queue_event(FitEventKind kind, double since_t_s, std::int64_t frames, std::string_view message);
   void reset_fit();
   [[nodiscard]] double noise_variance() const;
   [[nodiscard]] std::int64_t dof() const;
@@ -146,6 +169,21 @@ class IncrementalFitter {
   std::int64_t next_prediction_ = 0;
   std::optional<double> predicted_time_s_;
   double predicted_at_s_ = 0.0;
+
+  // Checks (docs/fitter.md, "Checks").
+  double base_block_s_ = 0.0;  ///< shortest block of the batch means; 0: not checked
+  ResidualCheck residual_check_;
+  bool have_residual_check_ = false;
+  bool chi2_failing_ = false;
+  bool whiteness_failing_ = false;
+  RejectionRuns rejections_;
+  bool suspect_announced_ = false;  ///< a "suspect" event went out (not for a rejected run alone)
+  double systematic_sigma_incr_ = 0.0;
+  std::optional<KindHint> kind_hint_;
+  int bins_at_last_kind_check_ = 0;
+  double bin_s_at_last_kind_check_ = 0.0;
+  std::array<FitEvent, 4> pending_events_{};
+  int pending_event_count_ = 0;
 
   FitEstimate estimate_;
 };

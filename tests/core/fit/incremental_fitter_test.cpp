@@ -47,6 +47,9 @@ TEST(IncrementalFitter, StatesProgressAndNoMeanIsGivenBeforeTheDataDetermineIt) 
         EXPECT_EQ(e.time_to_target_s, 0.0);
         if (converged_s < 0) converged_s = s.t_s[i];
         break;
+      case FitState::suspect:
+        ADD_FAILURE() << "clean data became suspect at t = " << s.t_s[i] << ": " << e.criterion_text();
+        break;
     }
     if (e.mean_incr) {
       if (first_mean_s < 0) first_mean_s = s.t_s[i];
@@ -298,20 +301,28 @@ TEST(IncrementalFitter, RejectsABadConfig) {
   EXPECT_THROW(IncrementalFitter{cfg}, InputError);
 }
 
-TEST(SampleStore, SeventeenBytesPerSampleGrowingInChunks) {
+TEST(SampleStore, TwentyOneBytesPerSampleGrowingInChunks) {
   SampleStore store(20000);
   const std::int64_t reserved = store.bytes_allocated();
-  for (int i = 0; i < 20000; ++i) store.push(0.04 * i, 0.5 * i);
+  for (int i = 0; i < 20000; ++i) store.push(0.04 * i, 0.5 * i, 1e-3F * static_cast<float>(i % 7));
   EXPECT_EQ(store.bytes_allocated(), reserved);  // no allocation within the reserve
-  // Three chunks of 8192 samples at 17 bytes, plus the chunk pointers.
-  EXPECT_LE(reserved, 3 * 8192 * 17 + 1024);
+  // Three chunks of 8192 samples at 21 bytes, plus the chunk pointers.
+  EXPECT_LE(reserved, 3 * 8192 * 21 + 1024);
   for (int i = 20000; i < 30000; ++i) store.push(0.04 * i, 0.5 * i);
-  EXPECT_LE(store.bytes_allocated(), 4 * 8192 * 17 + 1024);
+  EXPECT_LE(store.bytes_allocated(), 4 * 8192 * 21 + 1024);
   EXPECT_EQ(store.u(29999), 0.5 * 29999);
   EXPECT_EQ(store.t(12345), 0.04 * 12345);
+  EXPECT_EQ(store.sigma(12345), 1e-3F * static_cast<float>(12345 % 7));
+  EXPECT_TRUE(std::isnan(store.sigma(29999)));  // not given: unknown
   store.set_flag(8191, SampleFlag::rejected);
   EXPECT_EQ(store.flag(8191), SampleFlag::rejected);
   EXPECT_EQ(store.flag(8192), SampleFlag::used);
+  // The arrival mark survives the flags of later passes.
+  store.mark_rejected_on_arrival(8192);
+  store.set_flag(8192, SampleFlag::downweighted);
+  EXPECT_EQ(store.flag(8192), SampleFlag::downweighted);
+  EXPECT_TRUE(store.rejected_on_arrival(8192));
+  EXPECT_FALSE(store.rejected_on_arrival(8191));
 }
 
 }  // namespace
