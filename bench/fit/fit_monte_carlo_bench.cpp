@@ -1,7 +1,10 @@
 // Monte Carlo of the oscillation fitter (issue 4) on simulated series of the paper's gyro
 // set (Table 2): bias, scatter against the Cramer-Rao bound, calibration of the reported
 // sigma, honesty of the running sigma_b during the first periods, and the time until the
-// running mean stays within +-1e-3 incr (with and without priors). Prints every figure.
+// running mean stays within +-1e-3 incr (with and without priors), and the false alarms
+// of the fit's checks (docs/fitter.md, "Checks") on these clean runs and on tape-zero
+// runs: every sample is given with the readout's sigma (the noise), as the daemon does.
+// Prints every figure.
 //
 //   bench_fit_monte_carlo [--runs 400] [--time-runs 200] [--threads 2] [--seed 1]
 #include <algorithm>
@@ -94,6 +97,55 @@ double quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
+// ---- the checks on clean data: how often they cry wolf ---------------------------------
+
+struct CheckTally {
+  std::int64_t frames_with_mean = 0;
+  std::int64_t suspect_frames = 0;
+  std::int64_t events = 0;
+  std::int64_t inflated_frames = 0;  // sigma inflated for correlated residuals
+  double max_inflation = 1.0;
+  bool summary_suspect = false;
+  void take(const FitEstimate& e) {
+    if (e.mean_incr) ++frames_with_mean;
+    if (e.state == FitState::suspect) ++suspect_frames;
+    if (e.event) ++events;
+    if (e.checks.sigma_inflation > 1.0) ++inflated_frames;
+    max_inflation = std::max(max_inflation, e.checks.sigma_inflation);
+  }
+  [[nodiscard]] bool alarmed() const { return suspect_frames > 0 || events > 0 || summary_suspect; }
+};
+
+void print_tally(const char* name, const std::vector<CheckTally>& runs) {
+  std::int64_t alarmed = 0;
+  std::int64_t suspect = 0;
+  std::int64_t events = 0;
+  std::int64_t frames = 0;
+  std::int64_t inflated = 0;
+  std::int64_t runs_inflated = 0;
+  double worst = 1.0;
+  for (const auto& r : runs) {
+    alarmed += r.alarmed() ? 1 : 0;
+    suspect += r.suspect_frames;
+    events += r.events;
+    frames += r.frames_with_mean;
+    inflated += r.inflated_frames;
+    runs_inflated += r.inflated_frames > 0 ? 1 : 0;
+    worst = std::max(worst, r.max_inflation);
+  }
+  const double n = static_cast<double>(runs.size());
+  // 95 % upper bound of the per-run rate: the rule of three when none, else normal approximation.
+  const double rate = static_cast<double>(alarmed) / n;
+  const double upper = alarmed == 0 ? 3.0 / n : rate + 1.96 * std::sqrt(rate * (1.0 - rate) / n);
+  std::printf(
+      "  checks, %-34s runs suspect or with an event: %lld of %zu (false-alarm rate <= %.2g per run, 95 %%); "
+      "suspect frames %lld, events %lld; sigma inflated in %.3f %% of the frames with a mean (%lld runs), by at "
+      "most x%.3f\n",
+      name, static_cast<long long>(alarmed), runs.size(), upper, static_cast<long long>(suspect),
+      static_cast<long long>(events), 100.0 * static_cast<double>(inflated) / std::max<double>(1.0, frames),
+      static_cast<long long>(runs_inflated), worst);
+}
+
 // ---- 1. accuracy at the end of a 900 s run -------------------------------------------
 
 struct EndResult {
@@ -139,6 +191,7 @@ void accuracy(const Options& o) {
   const OscillationModel truth = OscillationModel::paper_gyro();
   std::vector<EndResult> res(static_cast<std::size_t>(o.runs));
   std::vector<std::vector<Checkpoint>> cps(static_cast<std::size_t>(o.runs));
+  std::vector<CheckTally> tallies(static_cast<std::size_t>(o.runs));
   const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
   parallel_for(o.runs, o.threads, [&](int i) {
     SeriesSpec spec;
@@ -151,8 +204,10 @@ void accuracy(const Options& o) {
     std::size_t next_cp = 0;
     double worst_z = 0.0;
     double first_mean_s = -1.0;
+    CheckTally tally;
     for (std::size_t k = 0; k < s.t_s.size(); ++k) {
-      f.add_sample(s.t_s[k], s.u_incr[k]);
+      f.add_sample(s.t_s[k], s.u_incr[k], spec.noise_incr);
+      tally.take(f.estimate());
       if (const auto& m = f.estimate().mean_incr) {
         worst_z = std::max(worst_z, std::abs(m->value - truth.mean_incr) / m->sigma);
         if (first_mean_s < 0) first_mean_s = s.t_s[k];
@@ -169,6 +224,8 @@ void accuracy(const Options& o) {
     r.first_mean_s = first_mean_s;
     const FitEstimate run = f.estimate();
     const FitEstimate sum = f.final_summary();
+    tally.summary_suspect = sum.state == FitState::suspect;
+    tallies[static_cast<std::size_t>(i)] = tally;
     // The batch fit (an independent solver of the same objective) on the first
     // kBatchRuns runs: it agrees with the summary to ~1e-3 sigma, and costs as much again.
     const bool with_batch = i < kBatchRuns;
@@ -244,6 +301,8 @@ void accuracy(const Options& o) {
       "%.2e sigma\n",
       max_run_vs_batch, max_sum_vs_batch);
 
+  print_tally("gyro 900 s, noise 0.02 incr:", tallies);
+
   std::vector<double> worst;
   std::vector<double> first;
   for (const auto& r : res) {
@@ -285,13 +344,15 @@ void accuracy(const Options& o) {
 struct BandResult {
   double settled_at_s = 0.0;
   double worst_z = 0.0;
+  CheckTally tally;
 };
 
-BandResult time_to_band(const Series& s, const FitConfig& cfg, double truth_b, double band) {
+BandResult time_to_band(const Series& s, double noise_incr, const FitConfig& cfg, double truth_b, double band) {
   IncrementalFitter f(cfg);
   BandResult r;
   for (std::size_t k = 0; k < s.t_s.size(); ++k) {
-    f.add_sample(s.t_s[k], s.u_incr[k]);
+    f.add_sample(s.t_s[k], s.u_incr[k], noise_incr);
+    r.tally.take(f.estimate());
     const auto& m = f.estimate().mean_incr;
     if (!m || std::abs(m->value - truth_b) >= band) {
       r.settled_at_s = k + 1 < s.t_s.size() ? s.t_s[k + 1] : INFINITY;
@@ -309,6 +370,7 @@ void time_to(const Options& o, PriorCentre centre, double prior_sigma, int runs)
   const double period = 2.0 * std::numbers::pi / truth.main.omega_rad_s;
   std::vector<double> times(static_cast<std::size_t>(runs));
   std::vector<double> worst(static_cast<std::size_t>(runs));
+  std::vector<CheckTally> tallies(static_cast<std::size_t>(runs));
   parallel_for(runs, o.threads, [&](int i) {
     SeriesSpec spec;
     spec.seed = o.seed * 7919 + 500000 + static_cast<std::uint64_t>(i);
@@ -324,9 +386,10 @@ void time_to(const Options& o, PriorCentre centre, double prior_sigma, int runs)
       cfg.omega_prior_rad_s = Prior{truth.main.omega_rad_s + k * g(rng), prior_sigma};
       cfg.damping_prior_per_s = Prior{truth.main.damping_per_s + k * g(rng), prior_sigma};
     }
-    const BandResult r = time_to_band(s, cfg, truth.mean_incr, 1e-3);
+    const BandResult r = time_to_band(s, spec.noise_incr, cfg, truth.mean_incr, 1e-3);
     times[static_cast<std::size_t>(i)] = r.settled_at_s;
     worst[static_cast<std::size_t>(i)] = r.worst_z;
+    tallies[static_cast<std::size_t>(i)] = r.tally;
   });
   const double t95 = quantile(times, 0.95);
   const double t50 = quantile(times, 0.5);
@@ -342,6 +405,41 @@ void time_to(const Options& o, PriorCentre centre, double prior_sigma, int runs)
       "  %-50s 95 %% of runs: %.0f s = %.3f period  (median %.3f, latest %.3f period); largest |z| of "
       "any frame %.2f\n",
       label, t95, t95 / period, t50 / period, latest / period, *std::max_element(worst.begin(), worst.end()));
+  print_tally("same runs:", tallies);
+}
+
+// ---- 4. the checks on clean tape-zero runs --------------------------------------------
+
+void tape_zero_checks(const Options& o, double noise_incr, int runs) {
+  const OscillationModel truth = OscillationModel::paper_tape_zero();
+  std::vector<CheckTally> tallies(static_cast<std::size_t>(runs));
+  std::vector<double> z(static_cast<std::size_t>(runs), NAN);
+  parallel_for(runs, o.threads, [&](int i) {
+    SeriesSpec spec;
+    spec.signal = truth;
+    spec.duration_s = 300.0;
+    spec.seed = o.seed * 104729 + 900000 + static_cast<std::uint64_t>(i);
+    spec.noise_incr = noise_incr;
+    const Series s = make_series(spec);
+    IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::tape_zero));
+    CheckTally tally;
+    for (std::size_t k = 0; k < s.t_s.size(); ++k) {
+      f.add_sample(s.t_s[k], s.u_incr[k], noise_incr);
+      tally.take(f.estimate());
+    }
+    const FitEstimate sum = f.final_summary();
+    tally.summary_suspect = sum.state == FitState::suspect;
+    if (sum.mean_incr) z[static_cast<std::size_t>(i)] = (sum.mean_incr->value - truth.mean_incr) / sum.mean_incr->sigma;
+    tallies[static_cast<std::size_t>(i)] = tally;
+  });
+  std::vector<double> finite;
+  for (double v : z) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  char label[64];
+  std::snprintf(label, sizeof label, "tape zero 300 s, noise %g incr:", noise_incr);
+  print_tally(label, tallies);
+  std::printf("  %-43s final summary SD(z) %.3f over %zu runs\n", "", stats(finite).sd, finite.size());
 }
 
 void crb_limit(bool priors, double prior_sigma) {
@@ -386,5 +484,8 @@ int main(int argc, char** argv) {
   crb_limit(true, 1e-6);
   time_to(o, PriorCentre::scattered, 1e-7, o.time_runs / 2);
   crb_limit(true, 1e-7);
+  std::printf("\n== 4. the checks on clean tape-zero runs (Table 2 tape-zero set with its drift, 25 Hz) ==\n");
+  tape_zero_checks(o, 0.002, o.runs / 2);
+  tape_zero_checks(o, 0.02, o.runs / 2);
   return 0;
 }

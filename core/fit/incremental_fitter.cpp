@@ -29,8 +29,7 @@ constexpr int kSteadyFrames = 25;
 constexpr std::int64_t kSearchBudget = 4096;
 // Checks (docs/fitter.md, "Checks").
 constexpr double kChi2Leave = 0.75;       // a failing chi-square check passes again below 0.75 x its limit
-constexpr double kWhitenessLeave = 0.6;   // likewise the block-variance ratio
-constexpr double kWhitenessMinZ = 5.0;    // and it must be that many standard errors above 1
+constexpr double kWhitenessLeave = 0.6;   // likewise the block-variance ratio (which must be significant)
 constexpr double kBlocksPerPeriod = 256;  // the shortest block: 1/256 of the nominal period ...
 constexpr double kMinFramesPerBlock = 4;  // ... and at least 4 frames
 
@@ -181,7 +180,7 @@ void IncrementalFitter::add_to_pass(Pass& pass, std::int64_t i, bool with_compar
     store_.set_flag(i, v.weight < 1.0 ? SampleFlag::downweighted : SampleFlag::used);
     pass.residuals.add(t, v.weight * r, store_.sigma(i));
   }
-  pass.scale.add(std::abs(r));
+  if (!v.rejected || !pass.scale_from_kept) pass.scale.add(std::abs(r));
   if (with_compare) pass.compare_cost += pass.compare(r).loss;
   if (pass.with_bias && !v.rejected) {
     const double d = pass.model.curvature_trace(pass.bias_covariance, row.data(), t);
@@ -205,6 +204,7 @@ void IncrementalFitter::start_pass(Pass& pass, const FitModel& model, const Para
   pass.compare_cost = 0.0;
   pass.scale.clear();
   pass.residuals.reset(first_t_s_, base_block_s_);
+  pass.scale_from_kept = determined_once_;
   pass.cursor = 0;
   pass.running = true;
   pass.candidate = false;
@@ -294,9 +294,12 @@ void IncrementalFitter::finish_background(bool start_next) {
   if (accept) {
     if (have_active_ && !bg.comparable) {
       // A larger model (the overtone joined) re-converges first: the estimate is
-      // reported again once it is steady.
+      // reported again once it is steady; its residuals are checked afresh.
       determined_once_ = false;
       steady_frames_ = 0;
+      have_residual_check_ = false;
+      chi2_failing_ = false;
+      whiteness_failing_ = false;
     }
     active_ = 1 - active_;
     have_active_ = true;
@@ -636,6 +639,13 @@ void IncrementalFitter::update_checks() {
   // estimate, and the residuals there are the model's misfit.
   if (!config_.check_residuals || !settled_) return;
   const FitModel& m = active().model;
+  // The overtone rides on the residuals until it is fitted; with priors the mean comes
+  // before its search (at 1024 samples), and the residuals would call that a misfit.
+  // Likewise once it is found, until the pass with it has replaced the active one.
+  if (config_.fit_overtone && !m.has_overtone() &&
+      (next_overtone_search_ == 0 || (background().running && background().model.has_overtone()))) {
+    return;
+  }
   const int slow = m.size() - (m.has_overtone() ? 4 : 0);
   residual_check_ = evaluate_residuals(active().residuals, m.size(), slow);
   have_residual_check_ = true;
@@ -644,8 +654,8 @@ void IncrementalFitter::update_checks() {
   }
   if (const auto& ratio = residual_check_.block_variance_ratio) {
     const double limit = config_.suspect_block_variance_ratio;
-    whiteness_failing_ = whiteness_failing_ ? *ratio >= kWhitenessLeave * limit
-                                            : *ratio >= limit && residual_check_.block_z >= kWhitenessMinZ;
+    whiteness_failing_ =
+        whiteness_failing_ ? *ratio >= kWhitenessLeave * limit : *ratio >= limit && residual_check_.block_significant;
   }
 }
 

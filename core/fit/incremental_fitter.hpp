@@ -96,6 +96,10 @@ class IncrementalFitter {
     bool running = false;
     bool comparable = false;  ///< same model as the active pass: the gain-ratio test applies
     bool candidate = false;   ///< fresh start values (another basin?): taken only if the cost is lower
+    /// The residual scale for the next pass from the samples this one keeps: once the fit
+    /// is determined, a majority of rejected frames (a camera knocked early) must not
+    /// drag the robust loss onto a compromise between two readouts.
+    bool scale_from_kept = false;
     // Box's second-order bias: sum w J tr(C H_i) with C the covariance at the pass start.
     bool with_bias = false;
     ParamMatrix bias_covariance;

@@ -7,7 +7,16 @@ namespace gyrod::core::fit {
 
 namespace {
 constexpr std::int64_t kMinChi2Samples = 100;
-constexpr double kInflationShrink = 2.0;  // standard errors of R taken off before inflating
+constexpr double kUpperZ = 3.09;  // the 99.9 % point of the standard normal
+
+// The 99.9 % point of chi-square with `dof` degrees of freedom, over dof (Wilson and
+// Hilferty 1931: good to a per cent from 10 degrees of freedom on). What white residuals
+// give for R at most once in a thousand evaluations.
+double upper_ratio(double dof) {
+  const double a = 2.0 / (9.0 * dof);
+  const double c = 1.0 - a + kUpperZ * std::sqrt(a);
+  return c * c * c;
+}
 }  // namespace
 
 void ResidualStatistics::reset(double origin_s, double base_block_s) {
@@ -66,13 +75,14 @@ ResidualCheck evaluate_residuals(const ResidualStatistics& s, int fitted_paramet
     const double block_dof = static_cast<double>(s.blocks(k) - slow_parameters);
     if (block_dof < kMinBlockDof) continue;
     const double ratio = s.block_square_sum(k) / (block_dof * s2);
-    const double standard_error = std::sqrt(2.0 / block_dof);
+    const double upper = upper_ratio(block_dof);
     if (!c.block_variance_ratio || ratio > *c.block_variance_ratio) {
       c.block_variance_ratio = ratio;
       c.block_s = s.block_s(k);
-      c.block_z = (ratio - 1.0) / standard_error;
+      c.block_significant = ratio > upper;
     }
-    c.variance_inflation = std::max(c.variance_inflation, ratio - kInflationShrink * standard_error);
+    // R less what chance alone reaches once in a thousand: white residuals leave 1.
+    c.variance_inflation = std::max(c.variance_inflation, ratio - (upper - 1.0));
   }
   return c;
 }

@@ -83,14 +83,16 @@ struct ResidualCheck {
   /// given with a sigma.
   std::optional<double> chi2_per_dof;
   /// The largest batch-means ratio R over the levels with enough blocks, its block length
-  /// and its significance z = (R - 1) / sqrt(2 / (M - q)); absent when no level has.
+  /// and whether white residuals would reach it less than once in a thousand times (R
+  /// above chi-square's 99.9 % point over its M - q degrees of freedom); absent when no
+  /// level has enough blocks.
   std::optional<double> block_variance_ratio;
   double block_s = 0.0;
-  double block_z = 0.0;
-  /// The variance inflation for the sigmas: max(1, R - 2 sqrt(2 / (M - q))) at the
-  /// level where that is largest: white residuals leave it at 1 but for 2.5 % of
-  /// evaluations per level (and then by a few per cent), correlated ones raise it to
-  /// within a few per cent of R.
+  bool block_significant = false;
+  /// The variance inflation for the sigmas: max(1, R - (R_99.9 - 1)) at the level where
+  /// that is largest, R_99.9 that 99.9 % point: white residuals leave it at 1 but for
+  /// about one evaluation in a thousand per level, correlated ones raise it to R less
+  /// what chance alone could add (1.5 at 16 degrees of freedom, 0.5 at 100).
   double variance_inflation = 1.0;
 };
 
