@@ -15,6 +15,7 @@
 #include <cstring>
 #include <mutex>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <string>
@@ -463,6 +464,79 @@ void crb_limit(bool priors, double prior_sigma) {
   }
 }
 
+// ---- 5. correlated readout errors: is sigma_b honest? ------------------------------------
+
+enum class ReadoutError { grid, ar1 };
+
+// The gyro set with the clean readout's white noise (2e-4 incr) plus a correlated error:
+// `grid`, periodic in the position (JPEG's 8-px block grid at 15.625 px/incr: 0.512 incr)
+// with 1e-3 incr amplitude; `ar1`, a first-order autoregressive error of 1e-3 incr with a
+// correlation time of 2 s (a camera wobbling). The readout's sigma given to the fit is
+// the error's whole RMS (an honest readout sigma: only the correlation is left to find).
+void correlated_error(const Options& o, ReadoutError kind, int runs) {
+  const OscillationModel truth = OscillationModel::paper_gyro();
+  const double white = 2e-4;
+  const double error_rms = kind == ReadoutError::grid ? 1e-3 / std::sqrt(2.0) : 1e-3;
+  const double sigma_given = std::hypot(white, error_rms);
+  std::vector<double> z_total(static_cast<std::size_t>(runs), NAN);
+  std::vector<double> z_white(static_cast<std::size_t>(runs), NAN);
+  std::vector<double> inflation(static_cast<std::size_t>(runs), NAN);
+  std::vector<int> suspect(static_cast<std::size_t>(runs), 0);
+  std::vector<double> worst_converged(static_cast<std::size_t>(runs), 0.0);
+  parallel_for(runs, o.threads, [&](int i) {
+    SeriesSpec spec;
+    spec.seed = o.seed * 15485863 + 700000 + static_cast<std::uint64_t>(i);
+    spec.noise_incr = white;
+    Series s = make_series(spec);
+    std::mt19937_64 rng(spec.seed ^ 0x5bd1e995ULL);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const double rho = std::exp(-1.0 / (25.0 * 2.0));  // per frame, tau = 2 s
+    double e = error_rms * g(rng);
+    for (std::size_t k = 0; k < s.t_s.size(); ++k) {
+      if (kind == ReadoutError::grid) {
+        s.u_incr[k] += 1e-3 * std::sin(2.0 * std::numbers::pi * s.truth_incr[k] / 0.512);
+      } else {
+        e = rho * e + error_rms * std::sqrt(1.0 - rho * rho) * g(rng);
+        s.u_incr[k] += e;
+      }
+    }
+    IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::gyro));
+    double worst = 0.0;
+    for (std::size_t k = 0; k < s.t_s.size(); ++k) {
+      f.add_sample(s.t_s[k], s.u_incr[k], sigma_given);
+      const FitEstimate& r = f.estimate();
+      if (r.state == FitState::converged) {
+        worst = std::max(worst, std::abs(r.mean_incr->value - truth.mean_incr) / r.mean_incr->sigma);
+      }
+    }
+    const FitEstimate sum = f.final_summary();
+    const auto u = static_cast<std::size_t>(i);
+    worst_converged[u] = worst;
+    suspect[u] = sum.state == FitState::suspect ? 1 : 0;
+    if (!sum.mean_incr) return;
+    const double err = sum.mean_incr->value - truth.mean_incr;
+    z_total[u] = err / sum.mean_incr->sigma;
+    inflation[u] = sum.checks.sigma_inflation;
+    z_white[u] = err / (*sum.mean_sigma_stat_incr / sum.checks.sigma_inflation);
+  });
+  std::vector<double> zt;
+  std::vector<double> zw;
+  std::vector<double> k;
+  for (std::size_t i = 0; i < z_total.size(); ++i) {
+    if (!std::isfinite(z_total[i])) continue;
+    zt.push_back(z_total[i]);
+    zw.push_back(z_white[i]);
+    k.push_back(inflation[i]);
+  }
+  const int suspects = std::accumulate(suspect.begin(), suspect.end(), 0);
+  std::printf(
+      "  %-46s SD(z) %.3f reported (%.3f had sigma_b been the white one); inflation median x%.2f; final state "
+      "suspect in %d of %d runs; largest |z| of a converged frame %.2f\n",
+      kind == ReadoutError::grid ? "grid error 1e-3 incr, period 0.512 incr:" : "AR(1) error 1e-3 incr, tau 2 s:",
+      stats(zt).sd, stats(zw).sd, quantile(k, 0.5), suspects, runs,
+      *std::max_element(worst_converged.begin(), worst_converged.end()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -487,5 +561,10 @@ int main(int argc, char** argv) {
   std::printf("\n== 4. the checks on clean tape-zero runs (Table 2 tape-zero set with its drift, 25 Hz) ==\n");
   tape_zero_checks(o, 0.002, o.runs / 2);
   tape_zero_checks(o, 0.02, o.runs / 2);
+  std::printf(
+      "\n== 5. correlated readout errors on the gyro set (900 s, white noise 2e-4 incr; the readout's sigma given "
+      "is the whole error RMS) ==\n");
+  correlated_error(o, ReadoutError::grid, o.time_runs / 2);
+  correlated_error(o, ReadoutError::ar1, o.time_runs / 2);
   return 0;
 }

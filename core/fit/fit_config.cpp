@@ -92,6 +92,8 @@ void validate(const FitConfig& c) {
           "must be > 1 (chi-square per degree of freedom)");
   require(std::isfinite(c.suspect_block_variance_ratio) && c.suspect_block_variance_ratio > 1.0,
           "suspect_block_variance_ratio", "must be > 1");
+  require(std::isfinite(c.suspect_block_growth) && c.suspect_block_growth > 1.0, "suspect_block_growth",
+          "must be > 1 (factor per 4x block length)");
   require(positive_finite(c.rejection_window_s) && c.rejection_window_s <= 3600.0, "rejection_window_s",
           "must be in (0, 3600] s");
   require(std::isfinite(c.suspect_rejected_fraction) && c.suspect_rejected_fraction > 0.0 &&

@@ -58,11 +58,15 @@ struct FitConfig {
   /// means). Off for tracking, whose known slow wander of the operator's following stays
   /// in the residual (docs/fitter.md, "Known limits") and hardly touches w2K.
   bool check_residuals = true;
-  double suspect_chi2_per_dof = 4.0;           ///< residual variance over the readout's sigma^2
-  double suspect_block_variance_ratio = 16.0;  ///< residual block means this much above white noise
-  double rejection_window_s = 10.0;            ///< the recent window of the robust loss's rejections
-  double suspect_rejected_fraction = 0.5;      ///< share of that window's frames rejected: a rejected run
-  double rejected_run_s = 2.0;                 ///< rejected frames in a row for this long: a rejected run
+  double suspect_chi2_per_dof = 4.0;  ///< residual variance over the readout's sigma^2
+  /// Residual block means this much above white noise, and still growing with the block
+  /// length (by suspect_block_growth per 4x): correlated beyond what the blocks measure
+  /// (a drift, a step), not noise whose correlation the inflated sigma accounts for.
+  double suspect_block_variance_ratio = 4.0;
+  double suspect_block_growth = 3.0;
+  double rejection_window_s = 10.0;        ///< the recent window of the robust loss's rejections
+  double suspect_rejected_fraction = 0.5;  ///< share of that window's frames rejected: a rejected run
+  double rejected_run_s = 2.0;             ///< rejected frames in a row for this long: a rejected run
 
   /// Capacity reserved up front so that no frame allocates: the run length planned for.
   /// Longer runs work; each further 8192 samples then cost one allocation (docs/fitter.md).

@@ -654,8 +654,11 @@ void IncrementalFitter::update_checks() {
   }
   if (const auto& ratio = residual_check_.block_variance_ratio) {
     const double limit = config_.suspect_block_variance_ratio;
+    const double growth = residual_check_.growth.value_or(0.0);
     whiteness_failing_ =
-        whiteness_failing_ ? *ratio >= kWhitenessLeave * limit : *ratio >= limit && residual_check_.block_significant;
+        whiteness_failing_
+            ? *ratio >= kWhitenessLeave * limit && growth >= kWhitenessLeave * config_.suspect_block_growth
+            : *ratio >= limit && residual_check_.block_significant && growth >= config_.suspect_block_growth;
   }
 }
 
@@ -689,9 +692,9 @@ void IncrementalFitter::apply_checks(bool was_suspect) {
                     std::sqrt(*c.chi2_per_dof), *c.chi2_per_dof, config_.suspect_chi2_per_dof, sigma_b);
     } else {
       set_criterion(estimate_,
-                    "suspect: residuals correlated: block means of %.3g s scatter %.3g x white noise (>= %.3g): the "
-                    "model does not fit the data (camera drifting?); sigma_b %.2e incr, x%.2f",
-                    c.block_s.value_or(0.0), c.block_variance_ratio.value_or(0.0), config_.suspect_block_variance_ratio,
+                    "suspect: residuals correlated beyond %.3g s: block means scatter %.3g x white noise, x%.2g per 4x "
+                    "longer blocks (camera drifting? a step?); sigma_b %.2e incr (x%.2f: a lower bound)",
+                    c.block_s.value_or(0.0), c.block_variance_ratio.value_or(0.0), residual_check_.growth.value_or(0.0),
                     sigma_b, c.sigma_inflation);
     }
   }

@@ -77,6 +77,9 @@ class IncrementalFitter {
   /// The fitted signal, once the oscillation is determined.
   [[nodiscard]] std::optional<OscillationModel> model() const;
 
+  /// The residual statistics behind the checks (the last settled pass's), for diagnostics.
+  [[nodiscard]] const ResidualCheck& residual_check() const { return residual_check_; }
+
   [[nodiscard]] const FitConfig& config() const { return config_; }
   [[nodiscard]] const SampleStore& samples() const { return store_; }
   /// Bytes held by the fitter beyond its own object (sample chunks, bins, buffers).

@@ -71,11 +71,15 @@ ResidualCheck evaluate_residuals(const ResidualStatistics& s, int fitted_paramet
   }
   const double s2 = s.square_sum() / dof;
   if (!(s2 > 0.0)) return c;
+  std::optional<double> previous;
   for (int k = 0; k < s.levels(); ++k) {
     const double block_dof = static_cast<double>(s.blocks(k) - slow_parameters);
     if (block_dof < kMinBlockDof) continue;
     const double ratio = s.block_square_sum(k) / (block_dof * s2);
     const double upper = upper_ratio(block_dof);
+    c.level_ratio[static_cast<std::size_t>(k)] = ratio;
+    if (previous && *previous > 0.0) c.growth = ratio / *previous;
+    previous = ratio;
     if (!c.block_variance_ratio || ratio > *c.block_variance_ratio) {
       c.block_variance_ratio = ratio;
       c.block_s = s.block_s(k);

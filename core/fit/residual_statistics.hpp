@@ -89,6 +89,13 @@ struct ResidualCheck {
   std::optional<double> block_variance_ratio;
   double block_s = 0.0;
   bool block_significant = false;
+  /// R at every level (block_s x 4^k), where it has enough blocks.
+  std::array<std::optional<double>, ResidualStatistics::kLevels> level_ratio{};
+  /// R of the longest level with enough blocks over R of the next shorter one: ~1 once the
+  /// blocks are longer than the residuals' correlation (R has reached the variance
+  /// inflation of a long mean); up to 4 (the block factor) for a trend or a step, whose
+  /// block means grow with the block; absent with fewer than two such levels.
+  std::optional<double> growth;
   /// The variance inflation for the sigmas: max(1, R - (R_99.9 - 1)) at the level where
   /// that is largest, R_99.9 that 99.9 % point: white residuals leave it at 1 but for
   /// about one evaluation in a thousand per level, correlated ones raise it to R less
