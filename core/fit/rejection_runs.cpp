@@ -13,7 +13,9 @@ void RejectionRuns::reset() {
   window_start_ = 0;
   window_frames_ = 0;
   window_rejected_ = 0;
-  rejected_streak_ = 0;
+  in_cluster_ = false;
+  cluster_frames_ = 0;
+  cluster_rejected_ = 0;
   accepted_streak_ = 0;
   active_ = false;
   run_frames_ = 0;
@@ -33,22 +35,29 @@ RejectionRuns::Change RejectionRuns::add(const SampleStore& store, std::int64_t 
     --window_frames_;
     ++window_start_;
   }
+  const bool long_clean = accepted_streak_ >= kMinRunFrames && t - accepted_streak_start_s_ >= run_s_;
   if (rejected) {
-    if (rejected_streak_++ == 0) rejected_streak_start_s_ = t;
+    if (!in_cluster_ || long_clean) {  // a new cluster of rejections
+      in_cluster_ = true;
+      cluster_start_s_ = t;
+      cluster_frames_ = 0;
+      cluster_rejected_ = 0;
+    }
+    ++cluster_rejected_;
     accepted_streak_ = 0;
     last_rejected_s_ = t;
-  } else {
-    if (accepted_streak_++ == 0) accepted_streak_start_s_ = t;
-    rejected_streak_ = 0;
+  } else if (accepted_streak_++ == 0) {
+    accepted_streak_start_s_ = t;
   }
+  if (in_cluster_) ++cluster_frames_;
   if (!active_) {
-    if (!judged) return Change::none;
-    const bool streak = rejected_streak_ >= kMinRunFrames && t - rejected_streak_start_s_ >= run_s_;
-    const bool share = window_frames_ >= kMinWindowFrames && fraction() >= enter_fraction_;
-    if (!streak && !share) return Change::none;
+    if (!judged || !in_cluster_) return Change::none;
+    const bool run = t - cluster_start_s_ >= run_s_ && cluster_rejected_ >= kMinRunFrames &&
+                     static_cast<double>(cluster_rejected_) >= enter_fraction_ * static_cast<double>(cluster_frames_);
+    if (!run) return Change::none;
     active_ = true;
-    run_start_s_ = streak ? rejected_streak_start_s_ : store.t(window_start_);
-    run_frames_ = streak ? rejected_streak_ : window_rejected_;
+    run_start_s_ = cluster_start_s_;
+    run_frames_ = cluster_rejected_;
     return Change::started;
   }
   if (rejected) ++run_frames_;
@@ -56,6 +65,7 @@ RejectionRuns::Change RejectionRuns::add(const SampleStore& store, std::int64_t 
       accepted_streak_ >= kMinRunFrames && t - accepted_streak_start_s_ >= run_s_ && fraction() < 0.5 * enter_fraction_;
   if (!fitting_again) return Change::none;
   active_ = false;
+  in_cluster_ = false;
   return Change::ended;
 }
 

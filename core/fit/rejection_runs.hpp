@@ -2,10 +2,12 @@
 // Runs of frames the robust loss rejects (docs/fitter.md, "Checks"). A misread or a
 // bump is rejected and forgotten; a camera knocked on the display (or a pointer read off
 // the scale) makes the robust loss reject every later frame, and the fit would freeze
-// in silence. This watches the recent window of arrivals: a run starts when frames have
-// been rejected in a row for `run_s` (and at least 10 of them), or when the share of
-// rejected frames in the window reaches `enter_fraction`; it ends when frames have
-// fitted again in a row for `run_s` and the share is below half of `enter_fraction`.
+// in silence. This watches the arrivals: a cluster of rejections begins with a rejected
+// frame after at least `run_s` of frames that fit, and it becomes a run once it has
+// lasted `run_s` with at least 10 rejected frames making up `enter_fraction` of its
+// frames (a ringing bump lets a frame through now and then, a misread every few seconds
+// never makes a run). A run ends when frames have fitted again in a row for `run_s` and
+// the share of rejected frames in the recent window is below half of `enter_fraction`.
 // Reads the arrival marks of the sample store; O(1) per sample (amortised), no memory.
 
 #include <cstdint>
@@ -36,7 +38,6 @@ class RejectionRuns {
 
  private:
   static constexpr std::int64_t kMinRunFrames = 10;
-  static constexpr std::int64_t kMinWindowFrames = 25;
 
   double window_s_ = 10.0;
   double run_s_ = 2.0;
@@ -45,8 +46,10 @@ class RejectionRuns {
   std::int64_t window_start_ = 0;  ///< index of the oldest sample in the window
   std::int64_t window_frames_ = 0;
   std::int64_t window_rejected_ = 0;
-  std::int64_t rejected_streak_ = 0;
-  double rejected_streak_start_s_ = 0.0;
+  bool in_cluster_ = false;
+  double cluster_start_s_ = 0.0;
+  std::int64_t cluster_frames_ = 0;
+  std::int64_t cluster_rejected_ = 0;
   std::int64_t accepted_streak_ = 0;
   double accepted_streak_start_s_ = 0.0;
   bool active_ = false;
