@@ -37,13 +37,18 @@ struct MeasurementAnnotated {
   ClientId requester = 0;
   std::string tag;
 };
+/// The fit says something once (issue 11): to every watcher, never dropped.
+struct FitEventPublished {
+  FitEventRecord event;
+};
 /// A reply for one client only (e.g. an ERROR for a START while one is running).
 struct DirectReply {
   ClientId client = 0;
   std::string line;  ///< one complete NDJSON line
 };
 
-using PublishEvent = std::variant<FrameEvent, MeasurementStarted, MeasurementEnded, MeasurementAnnotated, DirectReply>;
+using PublishEvent = std::variant<FrameEvent, MeasurementStarted, MeasurementEnded, MeasurementAnnotated,
+                                  FitEventPublished, DirectReply>;
 
 struct Command {
   ClientId client = 0;

@@ -70,6 +70,9 @@ void Journal::meta(const MeasurementId& id, const MeasurementMetadata& metadata)
 void Journal::close(const SummaryRecord& summary) {
   events_.push(JournalClose{summary});
 }
+void Journal::fit_event(const FitEventRecord& event) {
+  events_.push(JournalFitEvent{event});
+}
 void Journal::sample(const FrameRecord& frame) {
   if (!events_.try_push(JournalSampleEvent{frame})) stats_.journal_dropped.fetch_add(1, std::memory_order_relaxed);
 }
@@ -195,6 +198,10 @@ void Journal::handle(const JournalMeta& e) {
   JsonWriter line(512);
   write_metadata_line(line, e.id, e.metadata);
   if (!write_all(other.get(), line.view()) || ::fdatasync(other.get()) != 0) fail("annotating " + path, errno);
+}
+
+void Journal::handle(const JournalFitEvent& e) {
+  if (file_ && e.event.measurement == open_id_) write_fit_event(pending_, e.event);
 }
 
 void Journal::handle(const JournalClose& e) {

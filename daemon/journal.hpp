@@ -34,7 +34,10 @@ struct JournalMeta {
 struct JournalClose {
   SummaryRecord summary;
 };
-using JournalEvent = std::variant<JournalOpen, JournalSampleEvent, JournalMeta, JournalClose>;
+struct JournalFitEvent {
+  FitEventRecord event;
+};
+using JournalEvent = std::variant<JournalOpen, JournalSampleEvent, JournalMeta, JournalClose, JournalFitEvent>;
 
 class Journal {
  public:
@@ -52,6 +55,8 @@ class Journal {
   void sample(const FrameRecord& frame);
   void meta(const MeasurementId& id, const MeasurementMetadata& metadata);
   void close(const SummaryRecord& summary);
+  /// An EVENT line of the fit (never dropped).
+  void fit_event(const FitEventRecord& event);
 
   [[nodiscard]] const std::string& directory() const { return directory_; }
   /// STATE_DIR/journal/<id>.ndjson
@@ -63,6 +68,7 @@ class Journal {
   void handle(const JournalSampleEvent& e);
   void handle(const JournalMeta& e);
   void handle(const JournalClose& e);
+  void handle(const JournalFitEvent& e);
   void write_out();
   void sync();
   void fail(const std::string& what, int error_number);

@@ -1,6 +1,7 @@
 #include "daemon/measurement_pipeline.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "daemon/log.hpp"
 #include "daemon/pipeline_settings.hpp"
@@ -15,6 +16,8 @@ FitState to_fit_state(core::fit::FitState state) {
       return FitState::estimating;
     case core::fit::FitState::converged:
       return FitState::converged;
+    case core::fit::FitState::suspect:
+      return FitState::suspect;
     case core::fit::FitState::acquiring:
       break;
   }
@@ -31,16 +34,33 @@ std::optional<double> sigma_of(const std::optional<core::fit::ParameterEstimate>
   return p->sigma;
 }
 
+constexpr double kUnknownSigma = std::numeric_limits<double>::quiet_NaN();
+
 std::optional<double> finite(double x) {
   if (!std::isfinite(x)) return std::nullopt;
   return x;
 }
 
+MeasurementKind to_kind(core::fit::MeasurementKind kind) {
+  switch (kind) {
+    case core::fit::MeasurementKind::tape_zero:
+      return MeasurementKind::tape_zero;
+    case core::fit::MeasurementKind::tracking:
+      return MeasurementKind::tracking;
+    case core::fit::MeasurementKind::gyro:
+      break;
+  }
+  return MeasurementKind::gyro;
+}
+
 FitFields to_fit_fields(const core::fit::FitEstimate& e) {
   FitFields f;
   f.state = to_fit_state(e.state);
+  f.state_reason.assign(e.criterion_text());
   f.mean_incr = value_of(e.mean_incr);
-  f.mean_sigma_incr = sigma_of(e.mean_incr);
+  f.mean_sigma_incr = sigma_of(e.mean_incr);  // the total (export and north use it)
+  f.mean_sigma_stat_incr = e.mean_sigma_stat_incr;
+  f.mean_sigma_sys_incr = e.mean_sigma_sys_incr;
   f.omega_rad_s = value_of(e.omega_rad_s);
   f.omega_sigma_rad_s = sigma_of(e.omega_rad_s);
   f.amplitude_incr = value_of(e.amplitude_incr);
@@ -54,7 +74,38 @@ FitFields to_fit_fields(const core::fit::FitEstimate& e) {
   }
   f.residual_rms_incr = e.residual_rms_incr;
   f.time_to_target_s = e.time_to_target_s;
+  f.residual_chi2 = e.checks.chi2_per_dof;
+  if (e.mean_incr) f.sigma_inflation = e.checks.sigma_inflation;
+  f.rejected_recent = e.checks.rejected_recent_fraction;
+  if (e.likely_kind) f.likely_kind = to_kind(*e.likely_kind);
   return f;
+}
+
+const char* event_name(core::fit::FitEventKind kind) {
+  switch (kind) {
+    case core::fit::FitEventKind::rejected_run:
+      return "rejected_run";
+    case core::fit::FitEventKind::rejected_run_end:
+      return "rejected_run_end";
+    case core::fit::FitEventKind::suspect:
+      return "suspect";
+    case core::fit::FitEventKind::suspect_end:
+      return "suspect_end";
+  }
+  return "unknown";
+}
+
+FitEventRecord to_event_record(const core::fit::FitEvent& e, std::int64_t seq) {
+  FitEventRecord r;
+  r.seq = seq;
+  r.t_s = e.t_s;
+  r.event = event_name(e.kind);
+  r.since_s = e.since_t_s;
+  if (e.kind == core::fit::FitEventKind::rejected_run || e.kind == core::fit::FitEventKind::rejected_run_end) {
+    r.frames = e.frames;
+  }
+  r.message.assign(e.message_text());
+  return r;
 }
 
 }  // namespace
@@ -139,6 +190,7 @@ StepResult MeasurementPipeline::next(std::chrono::milliseconds timeout, Pipeline
 
   FrameRecord& record = out.record;
   record = FrameRecord{};
+  out.fit_event.reset();
   record.seq = frame.sequence();
   out.source_frames_lost = frame.frames_lost();
   fill_reading(frame, record);
@@ -151,7 +203,9 @@ StepResult MeasurementPipeline::next(std::chrono::milliseconds timeout, Pipeline
     const double t_s = timestamp_s - *first_timestamp_s_;
     record.t_s = t_s;
     if (record.position_incr) {
-      fitter_->add_sample(t_s, *record.position_incr);
+      // The readout's own sigma: the fit's checks compare the residuals with it.
+      fitter_->add_sample(t_s, *record.position_incr, record.position_sigma_incr.value_or(kUnknownSigma));
+      if (const auto& event = fitter_->estimate().event) out.fit_event = to_event_record(*event, record.seq);
     }
     fill_fit(record);
   }
@@ -177,6 +231,9 @@ void MeasurementPipeline::fill_fit(FrameRecord& record) const {
 void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {
   fitter_.emplace(
       fit_config(setup, config_.source.kind == config::SourceConfig::Kind::sim ? config_.sim.fps : config_.camera.fps));
+  // The systematic part of sigma_b from the readout (its scale map's uncertainty at the
+  // mean) is not connected yet: 0, so mean_sigma_sys is 0 and the total the statistical.
+  fitter_->set_systematic_sigma_incr(0.0);
   first_timestamp_s_.reset();
   readout_.reset();
 }

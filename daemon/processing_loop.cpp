@@ -153,6 +153,17 @@ void ProcessingLoop::on_frame(PipelineFrame& frame) {
     record.frames_lost.reset();
   }
   publisher_.frame(record);
+  if (frame.fit_event && running_) publish_fit_event(*frame.fit_event, running_->info.id);
+}
+
+void ProcessingLoop::publish_fit_event(FitEventRecord& event, const MeasurementId& id) {
+  // Never silence (issue 11): on the socket, in the journal and in the log.
+  event.measurement = id;
+  publisher_.fit_event(event);
+  if (journal_ != nullptr) journal_->fit_event(event);
+  log::warning("measurement %.*s: fit %s at t = %.1f s: %.*s", static_cast<int>(id.view().size()), id.view().data(),
+               event.event, event.t_s.value_or(0.0), static_cast<int>(event.message.view().size()),
+               event.message.view().data());
 }
 
 void ProcessingLoop::run() {

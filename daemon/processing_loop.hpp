@@ -41,6 +41,7 @@ class ProcessingLoop {
  private:
   void handle_commands();
   void on_frame(PipelineFrame& frame);
+  void publish_fit_event(FitEventRecord& event, const MeasurementId& id);
   bool begin(MeasurementKind kind, const MeasurementMetadata& metadata, ClientId requester, const std::string& tag);
   void end(EndReason reason, const MeasurementMetadata& extra, ClientId requester, const std::string& tag);
   void reply_error(ClientId client, const std::string& tag, const std::string& message);

@@ -54,6 +54,11 @@ void StreamPublisher::ended(MeasurementEnded event) {
   flush();
 }
 
+void StreamPublisher::fit_event(const FitEventRecord& event) {
+  write_fit_event(buffer_, event);
+  flush();
+}
+
 void StreamPublisher::annotated(MeasurementAnnotated event) {
   (void)event;  // no clients on a stream can annotate
 }

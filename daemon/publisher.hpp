@@ -20,6 +20,8 @@ class Publisher {
   virtual void started(MeasurementStarted event) = 0;
   virtual void ended(MeasurementEnded event) = 0;
   virtual void annotated(MeasurementAnnotated event) = 0;
+  /// An EVENT record of the fit (never dropped, like the measurement events).
+  virtual void fit_event(const FitEventRecord& event) = 0;
   virtual void reply(DirectReply reply) = 0;
   /// Called when the pipeline had nothing within its timeout, and at the end.
   virtual void idle() = 0;
@@ -34,6 +36,7 @@ class SocketPublisher final : public Publisher {
   void started(MeasurementStarted event) override { events_.push(std::move(event)); }
   void ended(MeasurementEnded event) override { events_.push(std::move(event)); }
   void annotated(MeasurementAnnotated event) override { events_.push(std::move(event)); }
+  void fit_event(const FitEventRecord& event) override { events_.push(FitEventPublished{event}); }
   void reply(DirectReply reply) override { events_.push(std::move(reply)); }
   void idle() override {}
 
@@ -50,6 +53,7 @@ class StreamPublisher final : public Publisher {
   void started(MeasurementStarted event) override;
   void ended(MeasurementEnded event) override;
   void annotated(MeasurementAnnotated event) override;
+  void fit_event(const FitEventRecord& event) override;
   void reply(DirectReply) override {}
   void idle() override { flush(); }
   /// False once a write failed (e.g. the reader went away: EPIPE).

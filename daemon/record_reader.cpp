@@ -43,6 +43,8 @@ FitFields fit_fields_from_json(const json& j) {
   FitFields f;
   f.mean_incr = number(j, "mean");
   f.mean_sigma_incr = number(j, "mean_sigma");
+  f.mean_sigma_stat_incr = number(j, "mean_sigma_stat");
+  f.mean_sigma_sys_incr = number(j, "mean_sigma_sys");
   f.omega_rad_s = number(j, "omega");
   f.omega_sigma_rad_s = number(j, "omega_sigma");
   f.amplitude_incr = number(j, "amplitude");
@@ -54,12 +56,19 @@ FitFields fit_fields_from_json(const json& j) {
   f.omega2_sigma_rad_s = number(j, "omega2_sigma");
   f.residual_rms_incr = number(j, "residual_rms");
   f.time_to_target_s = number(j, "time_to_target");
+  f.residual_chi2 = number(j, "residual_chi2");
+  f.sigma_inflation = number(j, "sigma_inflation");
+  f.rejected_recent = number(j, "rejected_recent");
+  // Advisory: a kind this gyrod does not know (a newer one wrote it) is left out rather
+  // than making the whole record unreadable.
+  f.likely_kind = config::measurement_kind_from(text(j, "likely_kind"));
   const std::string state = text(j, "state");
   if (!state.empty()) {
     const auto s = fit_state_from(state);
     if (!s) throw InputError("record field \"state\": unknown state \"" + state + "\"");
     f.state = *s;
   }
+  f.state_reason.assign(text(j, "state_reason"));
   return f;
 }
 

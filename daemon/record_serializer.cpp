@@ -17,6 +17,8 @@ void write_reading(JsonWriter& w, std::string_view name, std::string_view sigma_
 void write_fit_members(JsonWriter& w, const FitFields& fit) {
   w.field("mean", fit.mean_incr);
   w.field("mean_sigma", fit.mean_sigma_incr);
+  w.field("mean_sigma_stat", fit.mean_sigma_stat_incr);
+  w.field("mean_sigma_sys", fit.mean_sigma_sys_incr);
   w.field("omega", fit.omega_rad_s);
   w.field("omega_sigma", fit.omega_sigma_rad_s);
   w.field("amplitude", fit.amplitude_incr);
@@ -28,7 +30,26 @@ void write_fit_members(JsonWriter& w, const FitFields& fit) {
   w.field("omega2_sigma", fit.omega2_sigma_rad_s);
   w.field("residual_rms", fit.residual_rms_incr);
   w.field("time_to_target", fit.time_to_target_s);
+  w.field("residual_chi2", fit.residual_chi2);
+  w.field("sigma_inflation", fit.sigma_inflation);
+  w.field("rejected_recent", fit.rejected_recent);
+  if (fit.likely_kind) w.field("likely_kind", config::to_string(*fit.likely_kind));
   w.field("state", to_string(fit.state));
+  if (!fit.state_reason.empty()) w.field("state_reason", fit.state_reason.view());
+}
+
+void write_fit_event(JsonWriter& w, const FitEventRecord& e) {
+  w.begin_object();
+  w.field("class", "EVENT");
+  w.field("event", e.event);
+  if (!e.measurement.empty()) w.field("measurement", e.measurement.view());
+  w.field("seq", e.seq);
+  w.field("t", e.t_s);
+  w.field("since", e.since_s);
+  if (e.frames) w.field("frames", *e.frames);
+  w.field("message", e.message.view());
+  w.end_object();
+  w.end_line();
 }
 
 void write_frame(JsonWriter& w, const FrameRecord& frame) {

@@ -19,6 +19,8 @@ void write_measurement_event(JsonWriter& w, std::string_view event, const Measur
 void write_version(JsonWriter& w, std::string_view tag = {});
 /// ERROR: `message` says what was wrong and what to send instead; `tag` echoes the request's.
 void write_error(JsonWriter& w, std::string_view message, std::string_view tag = {});
+/// EVENT: something the fit says once (a run of rejected frames, the state turning suspect).
+void write_fit_event(JsonWriter& w, const FitEventRecord& event);
 /// DROPPED: `records` records were not delivered to this client (its buffer was full).
 void write_dropped(JsonWriter& w, std::int64_t records);
 

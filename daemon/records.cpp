@@ -9,6 +9,12 @@ MeasurementId::MeasurementId(std::string_view text) {
   std::copy_n(text.data(), size_, chars_.data());
 }
 
+void FixedText::assign(std::string_view text) {
+  const std::size_t n = std::min(text.size(), chars.size() - 1);
+  std::copy_n(text.data(), n, chars.data());
+  chars[n] = '\0';
+}
+
 const char* to_string(FitState state) {
   switch (state) {
     case FitState::acquiring:
@@ -17,6 +23,8 @@ const char* to_string(FitState state) {
       return "estimating";
     case FitState::converged:
       return "converged";
+    case FitState::suspect:
+      return "suspect";
     case FitState::idle:
       break;
   }
@@ -24,7 +32,8 @@ const char* to_string(FitState state) {
 }
 
 std::optional<FitState> fit_state_from(std::string_view name) {
-  for (const auto s : {FitState::idle, FitState::acquiring, FitState::estimating, FitState::converged}) {
+  for (const auto s :
+       {FitState::idle, FitState::acquiring, FitState::estimating, FitState::converged, FitState::suspect}) {
     if (name == to_string(s)) return s;
   }
   return std::nullopt;

@@ -20,8 +20,9 @@ namespace gyrod::daemon {
 
 using config::MeasurementKind;
 
-/// The fitter's state (issue 4); idle: no measurement is running.
-enum class FitState { idle, acquiring, estimating, converged };
+/// The fitter's state (issue 4); idle: no measurement is running; suspect: a check of the
+/// fit against the data failed (issue 11), never converged while it holds.
+enum class FitState { idle, acquiring, estimating, converged, suspect };
 [[nodiscard]] const char* to_string(FitState state);
 [[nodiscard]] std::optional<FitState> fit_state_from(std::string_view name);
 
@@ -41,10 +42,21 @@ class MeasurementId {
   std::uint8_t size_ = 0;
 };
 
+/// A fixed-capacity text (no allocation per frame), NUL-terminated.
+struct FixedText {
+  std::array<char, 224> chars{};
+  void assign(std::string_view text);
+  [[nodiscard]] std::string_view view() const { return {chars.data()}; }
+  [[nodiscard]] bool empty() const { return chars[0] == '\0'; }
+  bool operator==(const FixedText& other) const { return view() == other.view(); }
+};
+
 /// The running or final estimate of the oscillation fit. JSON names in brackets.
 struct FitFields {
   std::optional<double> mean_incr;             ///< [mean] b, the oscillation's mean position
-  std::optional<double> mean_sigma_incr;       ///< [mean_sigma]
+  std::optional<double> mean_sigma_incr;       ///< [mean_sigma] the total: stat and sys in quadrature
+  std::optional<double> mean_sigma_stat_incr;  ///< [mean_sigma_stat] the part that averages down with the data
+  std::optional<double> mean_sigma_sys_incr;   ///< [mean_sigma_sys] the part that does not (scale map, ...)
   std::optional<double> omega_rad_s;           ///< [omega] angular frequency w
   std::optional<double> omega_sigma_rad_s;     ///< [omega_sigma]
   std::optional<double> amplitude_incr;        ///< [amplitude] A
@@ -56,7 +68,12 @@ struct FitFields {
   std::optional<double> omega2_sigma_rad_s;    ///< [omega2_sigma]
   std::optional<double> residual_rms_incr;     ///< [residual_rms]
   std::optional<double> time_to_target_s;      ///< [time_to_target] predicted s until mean_sigma <= target
+  std::optional<double> residual_chi2;         ///< [residual_chi2] residual chi2/dof against the readout's sigma
+  std::optional<double> sigma_inflation;       ///< [sigma_inflation] factor on the sigmas for correlated residuals
+  std::optional<double> rejected_recent;  ///< [rejected_recent] share of the recent frames the robust loss rejected
+  std::optional<MeasurementKind> likely_kind;  ///< [likely_kind] the kind the data look like (the wrong kind)
   FitState state = FitState::idle;             ///< [state]
+  FixedText state_reason;                      ///< [state_reason] why the state is what it is, in words
 
   bool operator==(const FitFields&) const = default;
 };
@@ -75,6 +92,18 @@ struct FrameRecord {
   FitFields fit;
 };
 static_assert(std::is_trivially_copyable_v<FrameRecord>, "FrameRecord travels through the handoff by copy");
+
+/// Something the fit says once, at one frame (issue 11): the EVENT record.
+struct FitEventRecord {
+  MeasurementId measurement;      ///< [measurement]
+  std::int64_t seq = 0;           ///< [seq] the frame at which it was seen
+  std::optional<double> t_s;      ///< [t] s since the measurement's first frame
+  const char* event = "";         ///< [event] rejected_run | rejected_run_end | suspect | suspect_end (static storage)
+  std::optional<double> since_s;  ///< [since] t at which the condition began
+  std::optional<std::int64_t> frames;  ///< [frames] rejected_run*: frames the robust loss rejected in the run
+  FixedText message;                   ///< [message] what happened and what to do, in words
+};
+static_assert(std::is_trivially_copyable_v<FitEventRecord>, "FitEventRecord travels through the handoffs by copy");
 
 /// A total-station reading or an entered quantity with its sigma.
 struct Reading {

@@ -443,6 +443,12 @@ void SocketServer::handle(const MeasurementAnnotated& e) {
   broadcast_to_watchers(writer_.view(), e.requester, scratch_.view());
 }
 
+void SocketServer::handle(const FitEventPublished& e) {
+  writer_.clear();
+  write_fit_event(writer_, e.event);
+  broadcast_to_watchers(writer_.view(), 0, {});
+}
+
 void SocketServer::handle(const DirectReply& e) {
   if (Client* c = find(e.client)) deliver(*c, e.line);
 }

@@ -70,6 +70,7 @@ class SocketServer {
   void handle(const MeasurementStarted& e);
   void handle(const MeasurementEnded& e);
   void handle(const MeasurementAnnotated& e);
+  void handle(const FitEventPublished& e);
   void handle(const DirectReply& e);
   void reply_status(Client& c, const std::string& tag);
   void reply_results(Client& c, const ResultsRequest& r, const std::string& tag);

@@ -16,6 +16,8 @@ FitFields full_fit() {
   FitFields f;
   f.mean_incr = 0.08114;
   f.mean_sigma_incr = 0.00014;
+  f.mean_sigma_stat_incr = 0.00012;
+  f.mean_sigma_sys_incr = 0.0000721;
   f.omega_rad_s = 0.01387086;
   f.omega_sigma_rad_s = 8e-8;
   f.amplitude_incr = 6.2173;
@@ -27,7 +29,11 @@ FitFields full_fit() {
   f.omega2_sigma_rad_s = 1e-5;
   f.residual_rms_incr = 0.02;
   f.time_to_target_s = 12.5;
+  f.residual_chi2 = 1.02;
+  f.sigma_inflation = 1.25;
+  f.rejected_recent = 0.004;
   f.state = FitState::estimating;
+  f.state_reason.assign("estimating: sigma_b 1.40e-04 incr > target 1.00e-04 incr");
   return f;
 }
 
@@ -62,6 +68,14 @@ TEST(FrameRecord, HasTheContractFieldsWithTheirUnits) {
   EXPECT_EQ(j.at("amplitude"), 6.2173);
   EXPECT_EQ(j.at("damping"), -4.46e-6);
   EXPECT_EQ(j.at("state"), "estimating");
+  // Issue 11: the two parts of mean_sigma (the total), the checks and the state's reason.
+  EXPECT_EQ(j.at("mean_sigma_stat"), 0.00012);
+  EXPECT_EQ(j.at("mean_sigma_sys"), 0.0000721);
+  EXPECT_EQ(j.at("residual_chi2"), 1.02);
+  EXPECT_EQ(j.at("sigma_inflation"), 1.25);
+  EXPECT_EQ(j.at("rejected_recent"), 0.004);
+  EXPECT_EQ(j.at("state_reason"), "estimating: sigma_b 1.40e-04 incr > target 1.00e-04 incr");
+  EXPECT_FALSE(j.contains("likely_kind"));
   EXPECT_EQ(j.at("measurement"), "20250301-101502-gyro");
   EXPECT_EQ(j.at("frames_lost"), 2);
   EXPECT_EQ(fit_fields_from_json(j), f.fit);
@@ -94,11 +108,19 @@ TEST(SummaryRecord, RoundTripsThroughJson) {
   s.frames_lost = 3;
   s.end = EndReason::end_of_stream;
   s.fit = full_fit();
-  s.fit.state = FitState::converged;
+  s.fit.state = FitState::suspect;
+  s.fit.state_reason.assign("suspect: the robust loss rejects the frames since t = 450.0 s");
+  s.fit.likely_kind = MeasurementKind::gyro;
   JsonWriter w;
   write_summary(w, s, "t1");
   const json j = line_to_json(w);
   EXPECT_EQ(j.at("class"), "SUMMARY");
+  EXPECT_EQ(j.at("state"), "suspect");
+  EXPECT_EQ(j.at("state_reason"), "suspect: the robust loss rejects the frames since t = 450.0 s");
+  EXPECT_EQ(j.at("mean_sigma"), 0.00014);
+  EXPECT_EQ(j.at("mean_sigma_stat"), 0.00012);
+  EXPECT_EQ(j.at("mean_sigma_sys"), 0.0000721);
+  EXPECT_EQ(j.at("likely_kind"), "gyro");
   EXPECT_EQ(j.at("tag"), "t1");
   EXPECT_EQ(j.at("frames"), 22500);
   EXPECT_EQ(j.at("frames_lost"), 3);
@@ -106,6 +128,39 @@ TEST(SummaryRecord, RoundTripsThroughJson) {
   EXPECT_EQ(j.at("end"), "end-of-stream");
   EXPECT_FALSE(j.contains("z_sigma"));
   EXPECT_EQ(summary_from_json(j), s);
+}
+
+TEST(FitEventRecord, IsAnEventLineWithItsMessage) {
+  FitEventRecord e;
+  e.measurement = MeasurementId("20250301-101502-gyro");
+  e.seq = 11301;
+  e.t_s = 452.04;
+  e.event = "rejected_run";
+  e.since_s = 450.0;
+  e.frames = 51;
+  e.message.assign("the robust loss rejects the frames since t = 450.0 s (51 frames)");
+  JsonWriter w;
+  write_fit_event(w, e);
+  EXPECT_EQ(line_to_json(w), json::parse(R"json({"class":"EVENT","event":"rejected_run",
+      "measurement":"20250301-101502-gyro","seq":11301,"t":452.04,"since":450.0,"frames":51,
+      "message":"the robust loss rejects the frames since t = 450.0 s (51 frames)"})json"));
+  e.event = "suspect";
+  e.frames.reset();
+  w.clear();
+  write_fit_event(w, e);
+  EXPECT_FALSE(line_to_json(w).contains("frames"));
+}
+
+TEST(FixedText, TruncatesAndCompares) {
+  FixedText a;
+  EXPECT_TRUE(a.empty());
+  a.assign(std::string(500, 'x'));
+  EXPECT_EQ(a.view().size(), a.chars.size() - 1);
+  FixedText b;
+  b.assign(std::string(300, 'x'));
+  EXPECT_EQ(a, b);
+  b.assign("y");
+  EXPECT_FALSE(a == b);
 }
 
 TEST(Records, VersionStatusErrorWatchDropped) {
@@ -132,12 +187,16 @@ TEST(Records, VersionStatusErrorWatchDropped) {
   latest.seq = 9;
   latest.t_s = 0.36;
   latest.fit.state = FitState::acquiring;
+  latest.fit.state_reason.assign("acquiring: period 84 s: this looks like a tape-zero swing, not gyro (~453 s)");
+  latest.fit.likely_kind = MeasurementKind::tape_zero;
   s.latest = latest;
   write_status(w, s);
   j = line_to_json(w);
   EXPECT_EQ(j.at("class"), "STATUS");
   EXPECT_EQ(j.at("measurement"), "m1");
   EXPECT_EQ(j.at("state"), "acquiring");
+  EXPECT_EQ(j.at("state_reason"), "acquiring: period 84 s: this looks like a tape-zero swing, not gyro (~453 s)");
+  EXPECT_EQ(j.at("likely_kind"), "tape-zero");
   EXPECT_EQ(j.at("seq"), 9);
   EXPECT_EQ(j.at("journal"), "ok");
 
@@ -152,6 +211,9 @@ TEST(Records, VersionStatusErrorWatchDropped) {
 TEST(RecordReader, WrongTypesNameTheField) {
   EXPECT_THROW((void)fit_fields_from_json(json::parse(R"({"mean":"x"})")), InputError);
   EXPECT_THROW((void)fit_fields_from_json(json::parse(R"({"state":"sleeping"})")), InputError);
+  EXPECT_THROW((void)fit_fields_from_json(json::parse(R"({"mean_sigma_sys":[1]})")), InputError);
+  // An unknown kind in the advisory likely_kind (a newer gyrod wrote it) is left out.
+  EXPECT_FALSE(fit_fields_from_json(json::parse(R"({"likely_kind":"pendulum"})")).likely_kind);
   try {
     (void)summary_from_json(json::parse(R"({"id":"a","kind":"gyro","frames":1.5})"));
     FAIL();

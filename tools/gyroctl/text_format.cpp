@@ -60,6 +60,7 @@ std::string state_words(std::string_view state) {
   if (state == "converged") return "converged: you may stop";
   if (state == "estimating") return "estimating: keep going";
   if (state == "acquiring") return "acquiring: not enough of the swing yet";
+  if (state == "suspect") return "suspect: the fit does not describe the data";
   if (state == "idle") return "idle: no measurement running";
   return std::string(state);
 }

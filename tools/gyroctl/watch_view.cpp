@@ -87,12 +87,15 @@ void WatchModel::take(const json& record, double now_s) {
     if (text(record, "event") == "started") {
       running = record;
       trace.clear();
+      event.reset();
     } else if (running && text(record, "id") == text(*running, "id")) {
       running = record;
     }
   } else if (cls == "SUMMARY") {
     summary = record;
     running.reset();
+  } else if (cls == "EVENT") {
+    event = record;
   } else if (cls == "DROPPED") {
     if (const auto n = number(record, "records")) records_dropped += static_cast<std::int64_t>(*n);
   }
@@ -114,8 +117,14 @@ std::vector<std::string> render_watch_screen(const WatchModel& m, const ScreenSt
     lines.push_back(painted(words, kGreen, style));
   } else if (state == "estimating") {
     lines.push_back(painted(words, kYellow, style));
+  } else if (state == "suspect") {
+    lines.push_back(painted(words, kRed, style));
   } else {
     lines.push_back(painted(words, kBold, style));
+  }
+  // Why, when the state alone does not say it (issue 11: a failed check, the wrong kind).
+  if ((state == "suspect" || state == "acquiring") && f.contains("state_reason")) {
+    add("  why: " + text(f, "state_reason"));
   }
   add("");
   const std::string position = "  position      " + position_text(f);
@@ -137,6 +146,11 @@ std::vector<std::string> render_watch_screen(const WatchModel& m, const ScreenSt
     lines.push_back(painted("  camera moved by " + fixed(*shift, 2) +
                                 " px on the display since the start: check the mount, then recalibrate",
                             kRed, style));
+  }
+  if (m.event && f.contains("measurement")) {
+    const json& e = *m.event;
+    lines.push_back(painted("  event at t " + duration_text(number(e, "t").value_or(0)) + ": " + text(e, "message"),
+                            text(e, "event").ends_with("_end") ? kBold : kRed, style));
   }
   if (m.summary && !f.contains("measurement")) {
     const json& s = *m.summary;
@@ -176,6 +190,7 @@ std::string render_watch_line(const json& r) {
       line += "  period " + fixed(period_s(*omega), 2) + " s";
     }
     line += "  " + state_words(text(r, "state"));
+    if (text(r, "state") == "suspect") line += " (" + text(r, "state_reason") + ")";
     if (const auto t = number(r, "time_to_target"); t && text(r, "state") != "converged") {
       line += "  target σ in " + duration_text(*t);
     }
@@ -194,6 +209,11 @@ std::string render_watch_line(const json& r) {
     line += ", " + fixed(number(r, "frames").value_or(0), 0) + " frames, " +
             fixed(number(r, "frames_lost").value_or(0), 0) + " lost";
     return line;
+  }
+  if (cls == "EVENT") {
+    std::string line = "event " + text(r, "event");
+    if (const auto t = number(r, "t")) line += " at t " + fixed(*t, 2) + " s";
+    return line + ": " + text(r, "message");
   }
   if (cls == "DROPPED") {
     return "(" + fixed(number(r, "records").value_or(0), 0) + " records did not reach this reader in time)";

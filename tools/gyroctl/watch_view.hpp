@@ -1,8 +1,8 @@
 #pragma once
 // What `gyroctl watch` shows: a model fed with gyrod's records (FRAME, MEASUREMENT,
-// SUMMARY, DROPPED) and two renderings of it: the full screen a surveyor reads at a
-// glance (state in words first, position, mean ± σ, frequency and period, time to the
-// target σ, frames lost, a trace of the swing), and one line per record for a dumb
+// SUMMARY, EVENT, DROPPED) and two renderings of it: the full screen a surveyor reads at
+// a glance (state in words first and why, position, mean ± σ, frequency and period, time
+// to the target σ, frames lost, the fit's last event, a trace of the swing), and one line per record for a dumb
 // terminal, a log or a script (--lines). Pure functions of the model: testable.
 
 #include <cstdint>
@@ -21,6 +21,7 @@ struct WatchModel {
   std::optional<nlohmann::json> frame;    ///< the latest FRAME
   std::optional<nlohmann::json> running;  ///< MEASUREMENT of the running measurement
   std::optional<nlohmann::json> summary;  ///< the last SUMMARY
+  std::optional<nlohmann::json> event;    ///< the last EVENT of the running measurement (the fit's)
   std::int64_t records_dropped = 0;       ///< DROPPED: records gyrod could not send us
   TracePlot trace;
   double idle_clock_s = 0.0;  ///< time base for frames without `t` (no measurement): the caller's clock

@@ -79,6 +79,7 @@ TEST(TextFormat, PeriodAndStates) {
   EXPECT_NEAR(period_s(2.0 * std::numbers::pi / 453.0), 453.0, 1e-9);
   EXPECT_THAT(state_words("converged"), HasSubstr("you may stop"));
   EXPECT_THAT(state_words("estimating"), HasSubstr("keep going"));
+  EXPECT_THAT(state_words("suspect"), HasSubstr("does not describe the data"));
   EXPECT_EQ(state_words("something-new"), "something-new");  // a newer gyrod's state shown as it is
 }
 
@@ -205,6 +206,41 @@ TEST(WatchView, ScreenFitsTheTerminalAndSaysTheState) {
   }
   const auto plain = render_watch_screen(model, {.width = 80, .height = 24, .color = false});
   for (const auto& l : plain) EXPECT_EQ(l.find('\x1b'), std::string::npos) << l;
+}
+
+// Issue 11: a suspect fit says why, and the fit's events are shown, never silence.
+TEST(WatchView, SuspectStateAndEventsAreShown) {
+  const std::string reason =
+      "suspect: the robust loss rejects the frames since t = 450.0 s (100 % of the last 10 s): the readout left the "
+      "fitted swing (camera knocked? misreads?)";
+  json f = frame(460.0, 1.0, 0.08114, "suspect");
+  f["state_reason"] = reason;
+  const json event = {{"class", "EVENT"},
+                      {"event", "rejected_run"},
+                      {"measurement", "20250301-101502-gyro"},
+                      {"seq", 11301},
+                      {"t", 452.04},
+                      {"since", 450.0},
+                      {"frames", 51},
+                      {"message", "the robust loss rejects the frames since t = 450.0 s (51 frames)"}};
+  EXPECT_THAT(render_watch_line(f), HasSubstr("suspect: the fit does not describe the data (" + reason + ")"));
+  EXPECT_EQ(render_watch_line(event),
+            "event rejected_run at t 452.04 s: the robust loss rejects the frames since t = 450.0 s (51 frames)");
+  WatchModel model;
+  model.take({{"class", "MEASUREMENT"}, {"event", "started"}, {"id", "20250301-101502-gyro"}, {"kind", "gyro"}}, 0);
+  model.take(event, 452.0);
+  model.take(f, 460.0);
+  std::string all;
+  for (const auto& l : render_watch_screen(model, {.width = 200, .height = 30, .color = false})) all += l + "\n";
+  EXPECT_THAT(all, HasSubstr("suspect: the fit does not describe the data"));
+  EXPECT_THAT(all, HasSubstr("why: " + reason));
+  EXPECT_THAT(all, HasSubstr("event at t 7 min 32 s: the robust loss rejects the frames since t = 450.0 s"));
+  // A new measurement forgets the last one's event.
+  model.take({{"class", "MEASUREMENT"}, {"event", "started"}, {"id", "20250301-103000-gyro"}, {"kind", "gyro"}}, 500);
+  model.take(frame(1.0, 1.0, std::nullopt, "acquiring"), 501.0);
+  all.clear();
+  for (const auto& l : render_watch_screen(model, {.width = 200, .height = 30, .color = false})) all += l + "\n";
+  EXPECT_THAT(all, Not(HasSubstr("event at")));
 }
 
 TEST(StatusView, IdleAndRunning) {
