@@ -98,6 +98,123 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   EXPECT_LE(std::abs(mean - params.signal.mean_incr), 3.0 * sigma) << "mean " << mean << " +- " << sigma;
   EXPECT_NEAR(summary.at("omega").get<double>(), params.signal.main.omega_rad_s,
               3.0 * summary.at("omega_sigma").get<double>());
+  // Issue 11: mean_sigma is the total of its statistical and systematic parts (the
+  // readout's systematic part is not connected yet: 0); the state says why; a clean
+  // scene passes the fit's checks (the readout's sigma given to the fit).
+  ASSERT_TRUE(summary.contains("mean_sigma_stat") && summary.contains("mean_sigma_sys")) << summary.dump();
+  EXPECT_EQ(summary.at("mean_sigma_sys").get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(summary.at("mean_sigma_stat").get<double>(), sigma);
+  EXPECT_EQ(summary.at("state"), "converged");
+  EXPECT_THAT(summary.value("state_reason", ""), ::testing::StartsWith("converged: sigma_b"));
+  ASSERT_TRUE(summary.contains("residual_chi2")) << summary.dump();
+  EXPECT_LT(summary.at("residual_chi2").get<double>(), 4.0);
+  int with_parts = 0;
+  for (const auto& r : records) {
+    if (r.at("class") == "EVENT") ADD_FAILURE() << "an event on a clean scene: " << r.dump();
+    if (r.at("class") != "FRAME") continue;
+    EXPECT_NE(r.at("state"), "suspect") << r.dump();
+    EXPECT_TRUE(r.contains("state_reason")) << r.dump();
+    if (!r.contains("mean")) continue;
+    ++with_parts;
+    EXPECT_DOUBLE_EQ(r.at("mean_sigma").get<double>(),
+                     std::hypot(r.at("mean_sigma_stat").get<double>(), r.at("mean_sigma_sys").get<double>()));
+  }
+  EXPECT_GT(with_parts, 100);
+}
+
+// Issue 11: the camera knocked by 2.5 px on the display after the tape-zero fit has
+// converged. Before, the robust loss rejected every later frame while mean and sigma
+// froze and the state stayed "converged". The fit must be honest about it: with a
+// readout that does not correct the step, an EVENT (on the stream and in the journal)
+// and "suspect" with the reason instead of a frozen "converged"; with one that does
+// (the tick-referenced scale), a converged mean that is right. Never a converged frame
+// whose mean is off by more than 5 sigma.
+TEST_F(ShippedGyrod, ACameraKnockIsAnEventAndTheFitTurnsSuspect) {
+  constexpr double kKnockS = 110.0;
+  sim::SimulationParams params;
+  sim::apply_signal_preset(params, "tape-zero");
+  params.timing.duration_s = 150.0;
+  params.timing.fps = 12.5;
+  params.seed = 12;
+  params.scene.camera_step_px = 2.5;
+  params.scene.camera_step_time_s = kKnockS;
+  const std::vector<sim::SimulatedFrame> truth = render_image_sequence(dir_ / "seq", params);
+  const std::string config =
+      write_config(dir_.path(), params.scene,
+                   "[measurement]\nkind = \"tape-zero\"\n[journal]\ndirectory = \"" + (dir_ / "state") + "\"\n");
+  ChildProcess gyrod(kShipped,
+                     {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout", "--journal"}, {},
+                     dir_ / "gyrod");
+  const auto status = gyrod.wait(180s);
+  ASSERT_TRUE(status) << "gyrod did not finish";
+  ASSERT_EQ(*status, 0) << gyrod.stderr_text();
+  const auto records = parse_ndjson(gyrod.stdout_text());
+
+  const double truth_mean = params.signal.mean_incr;
+  bool converged_before = false;
+  double worst_converged_z = 0.0;
+  double offset_after_sum = 0.0;  // position - truth after the knock: did the readout correct it?
+  int after = 0;
+  std::vector<json> late;  // frames from 5 s after the knock on
+  std::vector<json> events;
+  std::size_t i = 0;
+  for (const auto& r : records) {
+    if (r.at("class") == "EVENT") events.push_back(r);
+    if (r.at("class") != "FRAME") continue;
+    const auto& f = truth.at(i++);
+    const std::string state = r.at("state");
+    if (state == "converged") {
+      ASSERT_TRUE(r.contains("mean_sigma_stat") && r.contains("mean_sigma_sys")) << r.dump();
+      const double sigma = r.at("mean_sigma").get<double>();
+      EXPECT_DOUBLE_EQ(sigma, std::hypot(r.at("mean_sigma_stat").get<double>(), r.at("mean_sigma_sys").get<double>()));
+      worst_converged_z = std::max(worst_converged_z, std::abs(r.at("mean").get<double>() - truth_mean) / sigma);
+      if (f.t_s < kKnockS) converged_before = true;
+    }
+    if (f.t_s >= kKnockS && r.contains("position")) {
+      offset_after_sum += r.at("position").get<double>() - f.true_position_incr;
+      ++after;
+    }
+    if (f.t_s >= kKnockS + 5.0) late.push_back(r);
+  }
+  ASSERT_TRUE(converged_before) << "the scene must converge before the knock";
+  ASSERT_GT(after, 100);
+  ASSERT_FALSE(late.empty());
+  EXPECT_LT(worst_converged_z, 5.0) << "a converged mean more than 5 sigma off";
+  const double step_incr = params.scene.camera_step_px / params.scene.scale.px_per_incr;
+  const bool readout_corrects_the_step = std::abs(offset_after_sum / after) < 0.25 * step_incr;
+  if (readout_corrects_the_step) return;  // the honest converged mean is checked above
+
+  // The readout moved with the display: the frames after the knock do not fit.
+  ASSERT_FALSE(events.empty()) << "no EVENT: the knock passed in silence";
+  const json& run = events.front();
+  EXPECT_EQ(run.at("event"), "rejected_run");
+  EXPECT_EQ(run.at("measurement"), records.at(1).at("id"));
+  EXPECT_NEAR(run.at("since").get<double>(), kKnockS, 1.0);
+  EXPECT_GT(run.at("t").get<double>(), kKnockS);
+  EXPECT_LT(run.at("t").get<double>(), kKnockS + 5.0);
+  EXPECT_GE(run.at("frames").get<std::int64_t>(), 10);
+  EXPECT_THAT(run.at("message").get<std::string>(), HasSubstr("camera knocked"));
+  for (const auto& r : late) {
+    EXPECT_EQ(r.at("state"), "suspect") << r.dump();
+    EXPECT_THAT(r.value("state_reason", ""), HasSubstr("robust loss rejects the frames since t = 11")) << r.dump();
+    EXPECT_TRUE(r.contains("mean") && r.contains("rejected_recent")) << r.dump();
+  }
+  EXPECT_GT(late.back().at("rejected_recent").get<double>(), 0.9);
+  const json& summary = records.back();
+  ASSERT_EQ(summary.at("class"), "SUMMARY");
+  EXPECT_EQ(summary.at("state"), "suspect") << summary.dump();
+  EXPECT_THAT(summary.value("state_reason", ""), HasSubstr("robust loss rejects"));
+  // The mean is the fit of the frames before the knock, with its honest sigma.
+  ASSERT_TRUE(summary.contains("mean")) << summary.dump();
+  EXPECT_LT(std::abs(summary.at("mean").get<double>() - truth_mean), 5.0 * summary.at("mean_sigma").get<double>());
+
+  // The event is journaled too.
+  std::string journal_text;
+  for (const auto& entry : fs::directory_iterator(fs::path(dir_ / "state") / "journal")) {
+    journal_text += testing::read_file(entry.path());
+  }
+  EXPECT_THAT(journal_text, HasSubstr("\"class\":\"EVENT\",\"event\":\"rejected_run\""));
+  EXPECT_THAT(gyrod.stderr_text(), HasSubstr("fit rejected_run at t = 11"));
 }
 
 TEST_F(ShippedGyrod, FramesWithoutAPointerSayWhyAndCarryNoPosition) {
