@@ -116,6 +116,8 @@ struct SocketConfig {
   std::size_t max_line_bytes = 4096;        ///< longest request line a client may send
   Overflow overflow = Overflow::drop;       ///< what happens to a client whose buffer is full
   double stall_timeout_s = 30.0;            ///< a client that takes nothing for this long is dropped
+  double idle_timeout_s = 60.0;             ///< a client that neither watches nor talks this long is dropped; 0: never
+  double max_requests_per_s = 1000.0;       ///< per client, in bursts of up to twice that
 
   bool operator==(const SocketConfig&) const = default;
 };

@@ -190,12 +190,14 @@ void read_socket(TomlSection s, Config& c) {
   s.integer("client_buffer_bytes", buffer, 4096, 64 << 20, "bytes of output queued per client");
   c.socket.client_buffer_bytes = static_cast<std::size_t>(buffer);
   auto line = static_cast<std::int64_t>(c.socket.max_line_bytes);
-  s.integer("max_line_bytes", line, 256, 1 << 20, "longest request line, bytes");
+  s.integer("max_line_bytes", line, 256, 65536, "longest request line, bytes (a request is a flat object)");
   c.socket.max_line_bytes = static_cast<std::size_t>(line);
   if (auto i = s.choice("overflow", {"drop", "disconnect"})) {
     c.socket.overflow = *i == 0 ? SocketConfig::Overflow::drop : SocketConfig::Overflow::disconnect;
   }
   s.number("stall_timeout_s", c.socket.stall_timeout_s, {0.0, 86400.0, true}, "seconds");
+  s.number("idle_timeout_s", c.socket.idle_timeout_s, {0.0, 86400.0}, "seconds; 0: never");
+  s.number("max_requests_per_s", c.socket.max_requests_per_s, {0.1, 10000.0}, "requests per second and client");
   s.finish();
 }
 

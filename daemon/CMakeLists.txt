@@ -7,6 +7,7 @@ add_library(gyrod_daemon STATIC
   gpiod_led_backend.cpp
   gyrod_main.cpp
   journal.cpp
+  journal_file.cpp
   journal_reader.cpp
   journal_recovery.cpp
   json_writer.cpp
@@ -14,6 +15,7 @@ add_library(gyrod_daemon STATIC
   led_pattern.cpp
   led_status.cpp
   log.cpp
+  measurement_ids.cpp
   measurement_pipeline.cpp
   measurement_set.cpp
   output_buffer.cpp

@@ -24,6 +24,7 @@
 #include "daemon/publisher.hpp"
 #include "daemon/recording_metadata.hpp"
 #include "daemon/socket_server.hpp"
+#include "daemon/state_directory.hpp"
 
 namespace gyrod::daemon {
 
@@ -44,8 +45,7 @@ std::string status_text(const DaemonStats& s, std::uint64_t refused) {
                 s.fps.load(), static_cast<unsigned long long>(s.frames_lost.load()),
                 static_cast<unsigned long long>(refused), s.measuring.load() ? "measuring, fit " : "idle",
                 s.measuring.load() ? to_string(s.fit_state.load()) : "",
-                static_cast<unsigned long long>(s.clients.load()),
-                s.journal_failed.load() || s.journal_dropped.load() > 0 ? "; JOURNAL FAILING" : "");
+                static_cast<unsigned long long>(s.clients.load()), s.journal_failed.load() ? "; JOURNAL FAILING" : "");
   return text;
 }
 
@@ -88,7 +88,10 @@ int Daemon::run_threads(int signal_fd) {
 
   // 1. What the journal holds, and what a crash interrupted.
   std::vector<SummaryRecord> results;
+  std::unordered_map<std::string, std::int64_t> annotations;
   if (options_.journal) {
+    // The state directory is checked before anything in it is read (state_directory.hpp).
+    (void)open_state_subdirectory(config.journal.directory, "journal");
     const std::string directory = config.journal.directory + "/journal";
     JournalScan scan = scan_and_recover(directory);
     stats_.recovered = scan.recovered.size();
@@ -98,6 +101,7 @@ int Daemon::run_threads(int signal_fd) {
     }
     log::info("journal: %zu measurement(s) in %s", scan.results.size(), directory.c_str());
     results = std::move(scan.results);
+    annotations = std::move(scan.annotations);
   }
 
   // 2. The socket (or the stream), 3. the pipeline.
@@ -109,7 +113,8 @@ int Daemon::run_threads(int signal_fd) {
     publisher = std::make_unique<StreamPublisher>(STDOUT_FILENO);
   } else {
     SiteInfo site{config.site.latitude_deg, config.scale.sign, config.site.reading_sigma_gon};
-    SocketServerSettings settings{config.socket, site, pipeline_->describe_source()};
+    SocketServerSettings settings{config.socket, site, pipeline_->describe_source(), std::chrono::milliseconds(500),
+                                  std::move(annotations)};
     if (const auto watchdog = notifier_.watchdog_interval()) {
       // The loop must turn at least once per watchdog check, idle or not.
       settings.idle_timeout = std::clamp(std::chrono::duration_cast<std::chrono::milliseconds>(*watchdog / 4),
@@ -211,7 +216,7 @@ int Daemon::run_threads(int signal_fd) {
     in.measuring = stats_.measuring.load();
     in.fit_state = stats_.fit_state.load();
     in.source_state = stats_.source_state.load();
-    in.journal_failing = stats_.journal_failed.load() || stats_.journal_dropped.load() > 0;
+    in.journal_failing = stats_.journal_failed.load();
     show_status(leds_, in, now_ms());
     next_led = std::min(leds_.update(now_ms()), now_ms() + std::chrono::milliseconds(100));
 

@@ -19,9 +19,10 @@ struct DaemonStats {
   std::atomic<std::uint64_t> frames_lost{0};  ///< lost by the source so far (processing thread)
   std::atomic<double> fps{0.0};               ///< processed frames per second, last second (main thread)
   std::atomic<SourceState> source_state{SourceState::starting};
-  std::atomic<std::uint64_t> socket_loops{0};       ///< socket thread's event-loop iterations (watchdog)
-  std::atomic<std::uint64_t> journal_dropped{0};    ///< journal records that did not fit the journal queue
-  std::atomic<bool> journal_failed{false};          ///< the journal could not write (disk full, I/O error)
+  std::atomic<std::uint64_t> socket_loops{0};     ///< socket thread's event-loop iterations (watchdog)
+  std::atomic<std::uint64_t> journal_dropped{0};  ///< journal records that did not fit the journal queue
+  std::atomic<bool> journal_failed{
+      false};  ///< now: the journal cannot write, or lost records of the running measurement
   std::atomic<std::uint64_t> recovered{0};          ///< measurements recovered from the journal at start
   std::atomic<FitState> fit_state{FitState::idle};  ///< of the running measurement (processing thread)
   std::atomic<std::uint64_t> clients{0};            ///< connected socket clients (socket thread)

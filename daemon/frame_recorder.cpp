@@ -123,10 +123,10 @@ class FrameRecorder::Writer {
 };
 
 std::string FrameRecorder::Writer::directory(const char* sub) {
-  make_directory(owner_.settings_.state_directory, "state directory");
-  const std::string dir = owner_.settings_.state_directory + "/" + sub;
-  make_directory(dir, std::string(sub) + " directory");
-  return dir;
+  // Checked every time (a symlink, or a directory someone else could write, is refused):
+  // the files are then created in it with O_EXCL, which follows no link either.
+  (void)open_state_subdirectory(owner_.settings_.state_directory, sub);
+  return owner_.settings_.state_directory + "/" + sub;
 }
 
 void FrameRecorder::Writer::run() {

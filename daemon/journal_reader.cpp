@@ -43,6 +43,7 @@ bool apply(JournalContents& c, const json& j, bool with_samples) {
     c.last_fit = fit_fields_from_json(j);
   } else if (cls == "META") {
     c.info->metadata.merge(metadata_from_json(j));
+    ++c.annotations;
   } else if (cls == "RECOVERED") {
     c.recovered = true;
   } else if (cls == "SUMMARY") {
@@ -50,6 +51,17 @@ bool apply(JournalContents& c, const json& j, bool with_samples) {
   }
   // Unknown classes from a newer gyrod are skipped, not fatal.
   return true;
+}
+
+// One line: applied if it is a valid record; false if not.
+bool apply_line(JournalContents& c, std::string_view line, bool with_samples) {
+  const json j = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return false;
+  try {
+    return apply(c, j, with_samples);
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 }  // namespace
@@ -63,18 +75,22 @@ JournalContents read_journal_file(const std::string& path, bool with_samples) {
   JournalContents c;
   c.file_bytes = data.size();
   std::size_t begin = 0;
+  std::int64_t damaged_since_good = 0;
   while (begin < data.size()) {
     const std::size_t newline = data.find('\n', begin);
     if (newline == std::string::npos) break;  // torn last line
     const std::string_view line(data.data() + begin, newline - begin);
-    const json j = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded()) break;
-    try {
-      if (!apply(c, j, with_samples)) break;
-    } catch (const InputError&) {
-      break;
-    }
     begin = newline + 1;
+    const bool header_known = c.info.has_value();
+    if (!apply_line(c, line, with_samples)) {
+      if (!header_known) break;  // no header: nothing here can be trusted
+      ++damaged_since_good;
+      // A torn record with the next one glued to it: that one is still whole.
+      const std::size_t glued = line.rfind(R"({"class":")");
+      if (glued == std::string_view::npos || glued == 0 || !apply_line(c, line.substr(glued), with_samples)) continue;
+    }
+    c.damaged_lines += damaged_since_good;
+    damaged_since_good = 0;
     c.valid_bytes = begin;
   }
   // META lines may follow the summary (a result annotated later): they count.

@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "capture/unique_fd.hpp"
@@ -25,6 +26,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// True if bytes [from, to) of the file hold a newline: more than one torn line.
+bool has_newline_after(int fd, std::uint64_t from, std::uint64_t to) {
+  std::string tail(to - from, '\0');
+  const ssize_t n = ::pread(fd, tail.data(), tail.size(), static_cast<off_t>(from));
+  return n > 0 && tail.substr(0, static_cast<std::size_t>(n) - 1).find('\n') != std::string::npos;
+}
+
 // Completes an interrupted journal file; returns its summary.
 SummaryRecord complete(int fd, const std::string& path, const JournalContents& c, RecoveredMeasurement& report) {
   report.id = c.info->id;
@@ -34,9 +42,7 @@ SummaryRecord complete(int fd, const std::string& path, const JournalContents& c
   if (report.discarded_bytes > 0) {
     // A crash tears only the last line. More than that is damage of another kind:
     // keep the original before cutting, so nothing is destroyed by the recovery.
-    std::string tail(report.discarded_bytes, '\0');
-    const ssize_t n = ::pread(fd, tail.data(), tail.size(), static_cast<off_t>(c.valid_bytes));
-    if (n > 0 && tail.substr(0, static_cast<std::size_t>(n) - 1).find('\n') != std::string::npos) {
+    if (has_newline_after(fd, c.valid_bytes, c.file_bytes)) {
       report.damaged_copy = path + ".damaged";
       std::error_code ec;
       fs::copy_file(path, report.damaged_copy, fs::copy_options::overwrite_existing, ec);
@@ -84,16 +90,27 @@ JournalScan scan_and_recover(const std::string& journal_directory) {
   if (!fs::exists(journal_directory, ec)) return scan;
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(journal_directory, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == journal::kExtension) files.push_back(entry.path());
+    if (entry.path().extension() != journal::kExtension) continue;
+    std::error_code status_error;
+    if (entry.symlink_status(status_error).type() != fs::file_type::regular) {
+      log::warning("journal: %s is not a regular file (a symlink?); left alone", entry.path().c_str());
+      continue;
+    }
+    files.push_back(entry.path());
   }
   if (ec) throw SystemError("listing " + journal_directory, ec.value());
   std::sort(files.begin(), files.end());  // names start with the UTC start time
 
   for (const auto& file : files) {
     const std::string path = file.string();
-    capture::UniqueFd fd(::open(path.c_str(), O_RDWR | O_CLOEXEC));
+    capture::UniqueFd fd(::open(path.c_str(), O_RDWR | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC));
     if (!fd) {
       log::warning("journal: cannot open %s: %s", path.c_str(), std::strerror(errno));
+      continue;
+    }
+    struct stat st {};
+    if (::fstat(fd.get(), &st) != 0 || !S_ISREG(st.st_mode)) {
+      log::warning("journal: %s is not a regular file; left alone", path.c_str());
       continue;
     }
     if (::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) {
@@ -115,7 +132,18 @@ JournalScan scan_and_recover(const std::string& journal_directory) {
       scan.unreadable.push_back(aside);
       continue;
     }
+    scan.annotations[std::string(c.info->id.view())] = c.annotations;
+    if (c.damaged_lines > 0) {
+      log::warning("journal: %s has %lld damaged line(s) before its last record; they were skipped", path.c_str(),
+                   static_cast<long long>(c.damaged_lines));
+    }
     if (c.summary) {
+      // Complete. A torn tail after it (an annotation cut by a crash) is cut off, so the
+      // next record appended starts on a line of its own.
+      if (c.file_bytes > c.valid_bytes && !has_newline_after(fd.get(), c.valid_bytes, c.file_bytes) &&
+          ::ftruncate(fd.get(), static_cast<off_t>(c.valid_bytes)) != 0) {
+        log::warning("journal: cannot cut the torn tail off %s: %s", path.c_str(), std::strerror(errno));
+      }
       scan.results.push_back(*c.summary);
       continue;
     }

@@ -2,10 +2,13 @@
 // At start: every measurement the journal holds becomes a result again, and one that
 // a crash or power loss interrupted is recovered: its torn last line (if any) is cut
 // off, a RECOVERED line and a SUMMARY (end "recovered", the running fit of the last
-// sync point) are appended, and gyrod logs what it found. A journal file another
-// gyrod still writes (flock held) is left alone.
+// sync point) are appended, and gyrod logs what it found. A file whose SUMMARY is
+// there is complete, whatever damage lies before it (the damaged lines are skipped
+// and logged). A journal file another gyrod still writes (flock held) is left alone;
+// a symlink or anything but a regular file is never opened.
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "daemon/records.hpp"
@@ -21,9 +24,10 @@ struct RecoveredMeasurement {
 };
 
 struct JournalScan {
-  std::vector<SummaryRecord> results;           ///< every readable measurement, oldest first
-  std::vector<RecoveredMeasurement> recovered;  ///< recovered now
-  std::vector<std::string> unreadable;          ///< files set aside as <name>.unreadable
+  std::vector<SummaryRecord> results;                         ///< every readable measurement, oldest first
+  std::vector<RecoveredMeasurement> recovered;                ///< recovered now
+  std::vector<std::string> unreadable;                        ///< files set aside as <name>.unreadable
+  std::unordered_map<std::string, std::int64_t> annotations;  ///< META lines per result id
 };
 
 /// Scans `journal_directory` (STATE_DIR/journal); a missing directory is an empty

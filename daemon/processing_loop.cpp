@@ -23,19 +23,12 @@ ProcessingLoop::ProcessingLoop(const config::Config& config, Pipeline& pipeline,
       commands_(commands),
       stats_(stats),
       heartbeat_(heartbeat),
+      ids_([journal](const MeasurementId& id) {
+        // A file of that name (an earlier run's measurement) takes the id.
+        struct stat st {};
+        return journal != nullptr && ::lstat(journal->path_of(id).c_str(), &st) == 0;
+      }),
       recorder_(recorder) {}
-
-MeasurementId ProcessingLoop::new_id(MeasurementKind kind) const {
-  const std::string base = utc_compact(std::chrono::system_clock::now()) + "-" + config::to_string(kind);
-  for (int n = 1;; ++n) {
-    const std::string text = n == 1 ? base : base + "-" + std::to_string(n);
-    const MeasurementId id(text);
-    if (id == last_id_) continue;
-    struct stat st {};
-    if (journal_ != nullptr && ::stat(journal_->path_of(id).c_str(), &st) == 0) continue;
-    return id;
-  }
-}
 
 void ProcessingLoop::reply_error(ClientId client, const std::string& tag, const std::string& message) {
   JsonWriter w(512);
@@ -51,11 +44,10 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
     return false;
   }
   Running r;
-  r.info.id = new_id(kind);
+  r.info.id = ids_.next(kind, std::chrono::system_clock::now());
   r.info.kind = kind;
   r.info.started_utc = utc_iso8601(std::chrono::system_clock::now());
   r.info.metadata = metadata;
-  last_id_ = r.info.id;
   MeasurementSetup setup{r.info, config_.fit.of(kind), config_.fit.target_sigma_incr, config_.fit.robust};
   pipeline_.begin_measurement(setup);
   if (journal_ != nullptr) journal_->open(r.info);

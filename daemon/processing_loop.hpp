@@ -15,6 +15,7 @@
 #include "daemon/frame_recorder.hpp"
 #include "daemon/handoff.hpp"
 #include "daemon/journal.hpp"
+#include "daemon/measurement_ids.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/publisher.hpp"
 
@@ -44,7 +45,6 @@ class ProcessingLoop {
   bool begin(MeasurementKind kind, const MeasurementMetadata& metadata, ClientId requester, const std::string& tag);
   void end(EndReason reason, const MeasurementMetadata& extra, ClientId requester, const std::string& tag);
   void reply_error(ClientId client, const std::string& tag, const std::string& message);
-  [[nodiscard]] MeasurementId new_id(MeasurementKind kind) const;
   // RECORD and SNAPSHOT (daemon/frame_recorder.hpp).
   void handle_record(const RecordRequest& request, ClientId client, const std::string& tag);
   void handle_snapshot(const SnapshotRequest& request, ClientId client, const std::string& tag);
@@ -73,7 +73,7 @@ class ProcessingLoop {
   };
   std::optional<Running> running_;
   std::int64_t source_frames_lost_ = 0;
-  MeasurementId last_id_;
+  MeasurementIds ids_;
 
   FrameRecorder* recorder_;
   /// RECORD with "start": the measurement begins with the recording's first frame.

@@ -18,6 +18,27 @@ struct Bad {
   std::string message;
 };
 
+// At most this many bytes of a client's text go into a message: an ERROR never grows
+// with what was sent (a 1 MiB key, 50,000 nested arrays).
+constexpr std::size_t kMaxEchoBytes = 40;
+
+// `text` quoted, cut to kMaxEchoBytes at a UTF-8 character boundary.
+std::string bounded_quote(std::string_view text) {
+  if (text.size() <= kMaxEchoBytes) return "\"" + std::string(text) + "\"";
+  std::size_t cut = kMaxEchoBytes;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0u) == 0x80u) --cut;  // not inside a character
+  return "\"" + std::string(text.substr(0, cut)) + "...\" (" + std::to_string(text.size()) + " bytes)";
+}
+
+// A value as a message shows it: scalars as written, never a whole array or object
+// (json::dump() of a deep value recurses once per level: it must never see one).
+std::string describe(const json& v) {
+  if (v.is_string()) return bounded_quote(v.get_ref<const std::string&>());
+  if (v.is_array()) return "an array";
+  if (v.is_object()) return "an object";
+  return v.dump();  // a number, a bool or null: short
+}
+
 void allow_only(const json& j, std::string_view cls, std::initializer_list<std::string_view> fields) {
   for (const auto& [key, value] : j.items()) {
     if (key == "class" || key == "tag") continue;
@@ -26,7 +47,7 @@ void allow_only(const json& j, std::string_view cls, std::initializer_list<std::
     if (!known) {
       std::string listed;
       for (const auto f : fields) listed += (listed.empty() ? "" : ", ") + std::string(f);
-      throw Bad{std::string(cls) + ": unknown field \"" + key + "\"; " +
+      throw Bad{std::string(cls) + ": unknown field " + bounded_quote(key) + "; " +
                 (listed.empty() ? std::string("it takes no fields") : "it takes " + listed)};
     }
   }
@@ -40,7 +61,7 @@ std::optional<double> number(const json& j, std::string_view cls, const char* na
     char range[64];
     std::snprintf(range, sizeof range, "from %g to %g", min, max);
     throw Bad{std::string(cls) + ": \"" + name + "\" must be a number " + range + " " + std::string(unit) + ", not " +
-              v.dump()};
+              describe(v)};
   }
   return v.get<double>();
 }
@@ -89,7 +110,7 @@ void allow_metadata_and(const json& j, std::string_view cls, std::initializer_li
     if (std::find(fields.begin(), fields.end(), key) == fields.end()) {
       std::string listed;
       for (const auto f : fields) listed += (listed.empty() ? "" : ", ") + std::string(f);
-      throw Bad{std::string(cls) + ": unknown field \"" + key + "\"; it takes " + listed};
+      throw Bad{std::string(cls) + ": unknown field " + bounded_quote(key) + "; it takes " + listed};
     }
   }
 }
@@ -99,7 +120,7 @@ std::optional<std::string> id_field(const json& j, std::string_view cls, const c
   const json& v = j.at(name);
   if (!v.is_string() || v.get_ref<const std::string&>().empty() ||
       v.get_ref<const std::string&>().size() > MeasurementId::kCapacity) {
-    throw Bad{std::string(cls) + ": \"" + name + "\" must be a result id (RESULTS lists them), not " + v.dump()};
+    throw Bad{std::string(cls) + ": \"" + name + "\" must be a result id (RESULTS lists them), not " + describe(v)};
   }
   return v.get<std::string>();
 }
@@ -109,7 +130,7 @@ std::string file_name(const json& j, std::string_view cls) {
   const json& v = j.at("file");
   if (!v.is_string() || v.get_ref<const std::string&>().empty() || v.get_ref<const std::string&>().size() > 200) {
     throw Bad{std::string(cls) + ": \"file\" must be a file name of 1 to 200 bytes, e.g. \"mount-check\", not " +
-              v.dump()};
+              describe(v)};
   }
   return v.get<std::string>();
 }
@@ -124,7 +145,8 @@ RecordRequest record_request(const json& j) {
   if (!r.enable) {
     for (const auto& [key, value] : j.items()) {
       if (key != "class" && key != "tag" && key != "enable") {
-        throw Bad{"RECORD: {\"enable\": false} stops the recording and takes no other fields, not \"" + key + "\""};
+        throw Bad{"RECORD: {\"enable\": false} stops the recording and takes no other fields, not " +
+                  bounded_quote(key)};
       }
     }
     return r;
@@ -135,7 +157,7 @@ RecordRequest record_request(const json& j) {
   if (j.contains("frames")) {
     const json& n = j.at("frames");
     if (!n.is_number_integer() || n.get<std::int64_t>() < 1) {
-      throw Bad{"RECORD: \"frames\" must be a positive integer, not " + n.dump()};
+      throw Bad{"RECORD: \"frames\" must be a positive integer, not " + describe(n)};
     }
     r.frames = n.get<std::int64_t>();
   }
@@ -168,7 +190,7 @@ RequestBody body_of(const json& j, const std::string& cls) {
     if (j.contains("last")) {
       const json& n = j.at("last");
       if (!n.is_number_integer() || n.get<std::int64_t>() < 1) {
-        throw Bad{"RESULTS: \"last\" must be a positive integer, not " + n.dump()};
+        throw Bad{"RESULTS: \"last\" must be a positive integer, not " + describe(n)};
       }
       r.last = n.get<std::int64_t>();
     }
@@ -185,7 +207,7 @@ RequestBody body_of(const json& j, const std::string& cls) {
     if (j.contains("decimate")) {
       const json& d = j.at("decimate");
       if (!d.is_number_integer() || d.get<std::int64_t>() < 1 || d.get<std::int64_t>() > 100000) {
-        throw Bad{"WATCH: \"decimate\" must be an integer from 1 (every frame) to 100000, not " + d.dump()};
+        throw Bad{"WATCH: \"decimate\" must be an integer from 1 (every frame) to 100000, not " + describe(d)};
       }
       w.decimate = d.get<std::int64_t>();
     }
@@ -224,13 +246,51 @@ RequestBody body_of(const json& j, const std::string& cls) {
     allow_only(j, cls, {"file"});
     return SnapshotRequest{file_name(j, cls)};
   }
-  throw Bad{"unknown class \"" + cls +
-            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS, EXPORT, RECORD and SNAPSHOT"};
+  throw Bad{"unknown class " + bounded_quote(cls) +
+            "; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS, EXPORT, RECORD and SNAPSHOT"};
+}
+
+// The limits every line is held to before a JSON parser sees it: its length, its
+// nesting depth (a request is a flat object) and no NUL byte (nlohmann's lexer takes
+// NUL for the end of the input, which would silently drop the rest of the line).
+std::optional<std::string> shape_problem(std::string_view line) {
+  if (line.size() > kMaxRequestBytes) {
+    return "request line of " + std::to_string(line.size()) + " bytes; a request is at most " +
+           std::to_string(kMaxRequestBytes) + " bytes";
+  }
+  std::size_t depth = 0;
+  bool in_string = false;
+  bool escaped = false;
+  for (const char c : line) {
+    if (c == '\0') return std::string("a NUL byte in the request line; send plain JSON text, one object per line");
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxRequestDepth) {
+        return "JSON nested more than " + std::to_string(kMaxRequestDepth) +
+               " levels deep; a request is a flat object, e.g. {\"class\":\"STATUS\"}";
+      }
+    } else if ((c == '}' || c == ']') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
 
 std::variant<Request, RequestError> parse_request(std::string_view line) {
+  if (auto problem = shape_problem(line)) return RequestError{std::move(*problem), ""};
   const json j = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) {
     return RequestError{"not a JSON object; send one object per line, e.g. {\"class\":\"STATUS\"}", ""};

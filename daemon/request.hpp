@@ -2,7 +2,9 @@
 // Requests a client sends on the socket: one JSON object per line with a "class"
 // (docs/protocol.md, "Requests"). Parsing is strict: an unknown class or field, a wrong
 // type or an out-of-range value is a RequestError whose message says what to send,
-// answered with an ERROR record. Nothing a client sends can crash or stall gyrod.
+// answered with an ERROR record. Nothing a client sends can crash or stall gyrod: a
+// line's length, depth and bytes are checked before it is parsed, and a message quotes
+// at most a few dozen bytes of what was sent.
 
 #include <cstdint>
 #include <optional>
@@ -71,6 +73,11 @@ struct RequestError {
 };
 
 inline constexpr std::size_t kMaxNoteBytes = 1024;
+/// Longest request line parse_request() takes (socket.max_line_bytes is at most this).
+inline constexpr std::size_t kMaxRequestBytes = 65536;
+/// Deepest nesting of arrays and objects in a request line: requests are flat objects,
+/// so anything deeper is refused before it is parsed.
+inline constexpr std::size_t kMaxRequestDepth = 4;
 inline constexpr std::size_t kMaxTagBytes = 64;
 
 [[nodiscard]] std::variant<Request, RequestError> parse_request(std::string_view line);

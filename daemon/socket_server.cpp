@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include <sys/epoll.h>
@@ -56,6 +57,13 @@ struct SocketServer::Client {
   std::uint32_t interest = 0;
   std::optional<Clock::time_point> waiting_since;  ///< output pending and no progress since
   const char* close_reason = nullptr;              ///< set: close at the next reap
+  Clock::time_point last_activity = Clock::now();  ///< a request came or output went out
+  bool awaiting_recording = false;                 ///< its last request started a recording: it waits for the end
+  // The request rate limit: a token bucket (socket.max_requests_per_s, bursts of twice that).
+  double request_tokens = 0.0;
+  Clock::time_point tokens_at = Clock::now();
+  bool refusing = false;  ///< over the limit and told so: further requests are ignored until tokens return
+  std::int64_t refused = 0;
 };
 
 SocketServer::SocketServer(SocketServerSettings settings, Handoff<PublishEvent>& events, Handoff<Command>& commands,
@@ -68,6 +76,7 @@ SocketServer::SocketServer(SocketServerSettings settings, Handoff<PublishEvent>&
       epoll_(::epoll_create1(EPOLL_CLOEXEC)),
       stop_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
       results_(std::move(results)),
+      annotations_(settings_.annotations),
       started_(Clock::now()) {
   if (!epoll_) throw SystemError("epoll_create1", errno);
   if (!stop_fd_) throw SystemError("eventfd", errno);
@@ -175,6 +184,7 @@ void SocketServer::accept_clients() {
     auto client = std::make_unique<Client>(id, std::move(fd), peer, settings_.socket.client_buffer_bytes,
                                            settings_.socket.max_line_bytes);
     client->interest = EPOLLIN | EPOLLRDHUP;
+    client->request_tokens = 2.0 * settings_.socket.max_requests_per_s;
     add_to_epoll(epoll_.get(), client->fd.get(), client->interest, id);
     log::info("client %llu connected: pid %d, uid %u, gid %u", static_cast<unsigned long long>(id), peer.pid, peer.uid,
               peer.gid);
@@ -229,12 +239,42 @@ void SocketServer::read_from(Client& c) {
       if (!c.discarding) {
         std::string_view line = c.in;
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        if (!line.empty()) handle_line(c, line);
+        if (!line.empty() && admit_request(c, Clock::now())) handle_line(c, line);
       }
       c.in.clear();
       c.discarding = false;
     }
   }
+}
+
+bool SocketServer::admit_request(Client& c, Clock::time_point now) {
+  c.last_activity = now;
+  const double rate = settings_.socket.max_requests_per_s;
+  const double burst = std::max(1.0, 2.0 * rate);
+  c.request_tokens =
+      std::min(burst, c.request_tokens + rate * std::chrono::duration<double>(now - c.tokens_at).count());
+  c.tokens_at = now;
+  if (c.request_tokens >= 1.0) {
+    c.request_tokens -= 1.0;
+    c.refusing = false;
+    return true;
+  }
+  // Over the limit: one ERROR per burst, not one per line (that would be output the
+  // client makes gyrod write); the requests are ignored, counted and logged.
+  ++c.refused;
+  if (!c.refusing) {
+    c.refusing = true;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "too many requests: at most %g per second (socket.max_requests_per_s); this one and any more "
+                  "in the next second are ignored",
+                  rate);
+    reply_error(c, text, "");
+    log::warning("client %llu (pid %d, uid %u) sends more than %g requests per second; %lld ignored so far",
+                 static_cast<unsigned long long>(c.id), c.peer.pid, c.peer.uid, rate,
+                 static_cast<long long>(c.refused));
+  }
+  return false;
 }
 
 void SocketServer::reply_error(Client& c, std::string_view message, std::string_view tag) {
@@ -251,6 +291,7 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
   }
   auto& request = std::get<Request>(parsed);
   const std::string& tag = request.tag;
+  c.awaiting_recording = false;
   std::visit(
       [&](auto& body) {
         using T = std::decay_t<decltype(body)>;
@@ -272,19 +313,35 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
         } else if constexpr (std::is_same_v<T, ExportRequest>) {
           reply_export(c, body, tag);
         } else if constexpr (std::is_same_v<T, AnnotateRequest>) {
-          const bool known = (running_ && running_->id.view() == body.id) ||
-                             std::any_of(results_.begin(), results_.end(),
-                                         [&body](const SummaryRecord& r) { return r.info.id.view() == body.id; });
-          if (!known) {
-            reply_error(c, "ANNOTATE: no measurement with id " + body.id + " (RESULTS lists them)", tag);
-            return;
-          }
+          handle_annotate(c, body, tag);
+        } else if constexpr (std::is_same_v<T, RecordRequest>) {
+          c.awaiting_recording = body.enable;  // it waits for RECORDING "ended": not idle
           forward(c, Command{c.id, tag, std::move(body)});
         } else {
           forward(c, Command{c.id, tag, std::move(body)});
         }
       },
       request.body);
+}
+
+void SocketServer::handle_annotate(Client& c, AnnotateRequest& body, const std::string& tag) {
+  const bool known = (running_ && running_->id.view() == body.id) ||
+                     std::any_of(results_.begin(), results_.end(),
+                                 [&body](const SummaryRecord& r) { return r.info.id.view() == body.id; });
+  if (!known) {
+    reply_error(c, "ANNOTATE: no measurement with id " + body.id + " (RESULTS lists them)", tag);
+    return;
+  }
+  std::int64_t& count = annotations_[body.id];
+  if (count >= kMaxAnnotationsPerResult) {
+    reply_error(c,
+                "ANNOTATE: " + body.id + " already has " + std::to_string(count) +
+                    " annotations, the most one result takes; its metadata is as RESULTS shows",
+                tag);
+    return;
+  }
+  ++count;
+  forward(c, Command{c.id, tag, std::move(body)});
 }
 
 void SocketServer::forward(Client& c, Command command) {
@@ -304,8 +361,7 @@ void SocketServer::reply_status(Client& c, const std::string& tag) {
   s.dropped = static_cast<std::int64_t>(events_.refused());
   s.clients = static_cast<std::int64_t>(clients_.size());
   s.uptime_s = std::chrono::duration<double>(Clock::now() - started_).count();
-  s.journal_ok = !stats_.journal_failed.load(std::memory_order_relaxed) &&
-                 stats_.journal_dropped.load(std::memory_order_relaxed) == 0;
+  s.journal_ok = !stats_.journal_failed.load(std::memory_order_relaxed);
   s.recovered = static_cast<std::int64_t>(stats_.recovered.load(std::memory_order_relaxed));
   s.measurement = running_;
   s.latest = latest_;
@@ -487,6 +543,7 @@ void SocketServer::flush(Client& c, Clock::time_point now) {
     if (n > 0) {
       c.out.consume(static_cast<std::size_t>(n));
       progress = true;
+      c.last_activity = now;
       continue;
     }
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
@@ -527,10 +584,22 @@ void SocketServer::reap(Clock::time_point now) {
     add_to_epoll(epoll_.get(), listener_.fd(), EPOLLIN, kListenerKey);
   }
   const auto stall = std::chrono::duration<double>(settings_.socket.stall_timeout_s);
+  const auto idle = std::chrono::duration<double>(settings_.socket.idle_timeout_s);
   std::vector<std::pair<ClientId, const char*>> closing;
   for (auto& [id, c] : clients_) {
     if (c->close_reason == nullptr && c->waiting_since && now - *c->waiting_since > stall) {
       c->close_reason = "stalled: took no output for socket.stall_timeout_s";
+    }
+    // A connection that does nothing must not hold a client slot for ever.
+    if (c->close_reason == nullptr && idle.count() > 0 && !c->watching && !c->awaiting_recording && c->out.empty() &&
+        now - c->last_activity > idle) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "idle for %g s (socket.idle_timeout_s): disconnected; connect again when you need gyrod",
+                    settings_.socket.idle_timeout_s);
+      reply_error(*c, text, "");
+      flush(*c, now);
+      c->close_reason = "idle for socket.idle_timeout_s";
     }
     if (c->close_reason != nullptr) closing.emplace_back(id, c->close_reason);
   }

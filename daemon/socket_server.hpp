@@ -9,9 +9,12 @@
 // bounded output buffer; a record that does not fit is dropped for that client and
 // counted (a DROPPED record tells it how many, once it reads again), or the client is
 // disconnected (socket.overflow = "disconnect"); a client that takes nothing for
-// socket.stall_timeout_s is disconnected. Request lines are limited to
-// socket.max_line_bytes; anything malformed gets an ERROR record. Peer credentials
-// (SO_PEERCRED) are logged at connect.
+// socket.stall_timeout_s is disconnected. Every resource a client can make gyrod spend
+// is bounded: request lines (socket.max_line_bytes), requests per second
+// (socket.max_requests_per_s, beyond it an ERROR), connections that do nothing
+// (socket.idle_timeout_s) and annotations per result (kMaxAnnotationsPerResult);
+// anything malformed gets an ERROR record. Peer credentials (SO_PEERCRED) are logged
+// at connect.
 
 #include <atomic>
 #include <chrono>
@@ -33,12 +36,18 @@
 
 namespace gyrod::daemon {
 
+/// ANNOTATEs one result takes in all (each adds a META line of at most ~1.3 kB to its
+/// journal file): the most a client can make a finished result's file grow.
+inline constexpr std::int64_t kMaxAnnotationsPerResult = 100;
+
 struct SocketServerSettings {
   config::SocketConfig socket;
   SiteInfo site;
   std::string source;  ///< the source as STATUS names it
   /// Longest sleep of the event loop (stall checks; the watchdog sees the loop turn).
   std::chrono::milliseconds idle_timeout{500};
+  /// Annotations each result already has (META lines in its journal file), by id.
+  std::unordered_map<std::string, std::int64_t> annotations{};
 };
 
 class SocketServer {
@@ -64,7 +73,10 @@ class SocketServer {
 
   void accept_clients();
   void read_from(Client& c);
+  /// The request rate limit: true if `c` may send another request now.
+  bool admit_request(Client& c, std::chrono::steady_clock::time_point now);
   void handle_line(Client& c, std::string_view line);
+  void handle_annotate(Client& c, AnnotateRequest& body, const std::string& tag);
   void handle_events();
   void handle(const FrameEvent& e);
   void handle(const MeasurementStarted& e);
@@ -104,6 +116,7 @@ class SocketServer {
   ClientId next_id_ = 16;  ///< ids below are the listener, the wakeup fds
 
   std::vector<SummaryRecord> results_;
+  std::unordered_map<std::string, std::int64_t> annotations_;  ///< per result id, see kMaxAnnotationsPerResult
   std::optional<MeasurementInfo> running_;
   std::optional<FrameRecord> latest_;
   std::chrono::steady_clock::time_point started_;

@@ -87,6 +87,53 @@ TEST(Request, ErrorsSayWhatToSend) {
   EXPECT_THAT(error_of("{\"class\":\"STATUS\",\"tag\":\"\xff\"}"), HasSubstr("not a JSON object"));  // invalid UTF-8
 }
 
+// Issue 16: a deep value used to be echoed into the ERROR through json::dump(), which
+// recurses once per level (SIGSEGV at 50,000 levels); an ERROR also used to grow with
+// what was sent. Now the depth is refused before parsing and messages quote at most a
+// few dozen bytes.
+TEST(Request, DeepValuesAreRefusedBeforeTheyAreParsedOrEchoed) {
+  const std::string deep = std::string(30000, '[') + "1" + std::string(30000, ']');
+  for (const std::string& line :
+       {R"({"class":"START","kind":"gyro","alpha_s":)" + deep + "}", R"({"class":"RESULTS","last":)" + deep + "}",
+        R"({"class":"EXPORT","gyro1":)" + deep + "}"}) {
+    const std::string message = error_of(line);
+    EXPECT_THAT(message, HasSubstr("nested more than 4 levels")) << line.substr(0, 60);
+    EXPECT_LT(message.size(), 200u);
+  }
+  // Within the depth limit, a nested value is named, not dumped.
+  const std::string shallow = error_of(R"({"class":"START","kind":"gyro","alpha_s":[[1,2,3]]})");
+  EXPECT_THAT(shallow, HasSubstr("not an array"));
+  EXPECT_THAT(error_of(R"({"class":"RESULTS","last":{"a":[1]}})"), HasSubstr("not an object"));
+}
+
+TEST(Request, MessagesNeverGrowWithTheInput) {
+  const std::string huge(60000, 'k');
+  for (const std::string& line :
+       {R"({"class":"STATUS",")" + huge + R"(":1})", R"({"class":")" + huge + R"("})",
+        R"({"class":"EXPORT","gyro1":")" + huge + R"("})", R"({"class":"RECORD","file":")" + huge + R"("})",
+        R"({"class":"RECORD","enable":false,")" + huge + R"(":1})"}) {
+    const std::string message = error_of(line);
+    EXPECT_FALSE(message.empty());
+    EXPECT_LT(message.size(), 400u) << message.substr(0, 100);
+  }
+  // A cut never splits a UTF-8 character: the quoted part stays valid text.
+  const std::string message = error_of(R"({"class":"STATUS",")" + std::string(39, 'a') + "\xc3\xa9" + "xyz\":1}");
+  EXPECT_THAT(message, HasSubstr(std::string(39, 'a') + "...\""));
+  EXPECT_THAT(error_of(R"({"class":"STATUS","x":1})" + std::string(kMaxRequestBytes, ' ')),
+              HasSubstr("a request is at most 65536 bytes"));
+}
+
+// nlohmann's lexer takes a NUL byte for the end of the input: the rest of the line
+// used to be dropped without a word ({"class":"STATUS"}\0 anything read as STATUS).
+TEST(Request, ANulByteIsAnError) {
+  using namespace std::string_literals;
+  EXPECT_THAT(error_of("{\"class\":\"STATUS\"}\0{\"class\":\"STOP\"}"s), HasSubstr("NUL byte"));
+  EXPECT_THAT(error_of("{\"class\":\"STATUS\"}\0"s), HasSubstr("NUL byte"));
+  EXPECT_THAT(error_of("{\"class\":\"STOP\",\"note\":\"a\0b\"}"s), HasSubstr("NUL byte"));
+  // The escaped form is ordinary JSON text (and a note may hold it).
+  EXPECT_EQ(parse_as<StopRequest>(R"({"class":"STOP","note":"a\u0000b"})").metadata.note, std::string("a\0b", 3));
+}
+
 // Random lines built from request fragments and noise: every one is parsed to a
 // request or an error with a message; nothing throws or crashes.
 TEST(RequestFuzz, NeverThrowsAndAlwaysExplains) {

@@ -23,10 +23,12 @@ using testing::TestClient;
 
 class SocketServerTest : public ::testing::Test {
  protected:
-  void start(config::SocketConfig socket = {}, std::vector<SummaryRecord> results = {}) {
+  void start(config::SocketConfig socket = {}, std::vector<SummaryRecord> results = {},
+             std::unordered_map<std::string, std::int64_t> annotations = {}) {
     socket.path = dir_ / "gyrod.sock";
-    server_ = std::make_unique<SocketServer>(SocketServerSettings{socket, SiteInfo{50.9, 1, 0.001}, "sim"}, events_,
-                                             commands_, stats_, std::move(results));
+    SocketServerSettings settings{socket, SiteInfo{50.9, 1, 0.001}, "sim"};
+    settings.annotations = std::move(annotations);
+    server_ = std::make_unique<SocketServer>(settings, events_, commands_, stats_, std::move(results));
     thread_ = std::thread([this] { server_->run(300ms); });
   }
   void stop() {
@@ -369,6 +371,90 @@ TEST_F(SocketServerTest, SeededResultsAreListed) {
   const auto results = c.read_until("RESULTS");
   ASSERT_EQ(results->at("results").size(), 1u);
   EXPECT_EQ(results->at("results")[0].at("end"), "recovered");
+}
+
+// Issue 16: 64 connections that never sent a thing held every client slot for ever
+// (the stall timeout covers only clients with output pending).
+TEST_F(SocketServerTest, IdleClientsTimeOutWatchersAndRecordersDoNot) {
+  config::SocketConfig socket;
+  socket.idle_timeout_s = 0.4;
+  socket.max_clients = 3;
+  start(socket);
+  TestClient idle(path());
+  TestClient watcher(path());
+  TestClient recorder(path());
+  ASSERT_EQ(idle.read()->at("class"), "VERSION");
+  watcher.request(R"({"class":"WATCH"})", "WATCH");
+  recorder.send_line(R"({"class":"RECORD","file":"long"})");  // waits for RECORDING "ended", says nothing
+  const auto bye = idle.read(10s);
+  ASSERT_TRUE(bye) << "the idle client was not told";
+  EXPECT_EQ(bye->at("class"), "ERROR");
+  EXPECT_THAT(bye->at("message").get<std::string>(), ::testing::HasSubstr("socket.idle_timeout_s"));
+  EXPECT_FALSE(idle.read(2s));
+  EXPECT_TRUE(idle.eof());
+  // Its slot is free again; the watcher and the recording client are still there.
+  TestClient next(path());
+  EXPECT_EQ(next.read()->at("class"), "VERSION");
+  std::this_thread::sleep_for(600ms);
+  EXPECT_EQ(watcher.request(R"({"class":"STATUS"})", "STATUS").at("clients"), 2);  // `next` timed out meanwhile
+  Command command;
+  EXPECT_TRUE(commands_.try_pop(command)) << "the RECORD reached the processing thread";
+}
+
+// Issue 16: 20,000 ANNOTATEs in one go used to be forwarded one by one (each an open,
+// write and fdatasync of a finished result's file), starving the running
+// measurement's journal; nothing said no.
+TEST_F(SocketServerTest, RequestsBeyondTheRateGetOneErrorAndAreIgnored) {
+  config::SocketConfig socket;
+  socket.max_requests_per_s = 10.0;  // bursts of 20
+  socket.client_buffer_bytes = 1 << 20;
+  SummaryRecord old;
+  old.info.id = MeasurementId("20250301-101502-gyro");
+  start(socket, {old});
+  TestClient c(path());
+  (void)c.read();
+  std::string burst;
+  for (int i = 0; i < 2000; ++i)
+    burst += R"({"class":"ANNOTATE","id":"20250301-101502-gyro","note":"n"})"
+             "\n";
+  c.send_raw(burst);
+  std::this_thread::sleep_for(300ms);
+  int errors = 0;
+  c.pump([&](const std::string& line) {
+    const json j = json::parse(line);
+    if (j.at("class") == "ERROR") {
+      EXPECT_THAT(j.at("message").get<std::string>(), ::testing::HasSubstr("socket.max_requests_per_s"));
+      ++errors;
+    }
+  });
+  EXPECT_GE(errors, 1);
+  EXPECT_LE(errors, 2) << "one ERROR per burst, not one per ignored line";
+  int forwarded = 0;
+  Command command;
+  while (commands_.try_pop(command)) ++forwarded;
+  EXPECT_GE(forwarded, 20);
+  EXPECT_LE(forwarded, 30) << "the burst was not limited";
+  // A second later the client may talk again.
+  std::this_thread::sleep_for(1100ms);
+  EXPECT_EQ(c.request(R"({"class":"STATUS","tag":"t"})", "STATUS").at("tag"), "t");
+}
+
+TEST_F(SocketServerTest, AResultTakesABoundedNumberOfAnnotations) {
+  config::SocketConfig socket;
+  socket.max_requests_per_s = 10000.0;
+  SummaryRecord old;
+  old.info.id = MeasurementId("20250301-101502-gyro");
+  start(socket, {old}, {{"20250301-101502-gyro", kMaxAnnotationsPerResult - 2}});  // from the journal
+  TestClient c(path());
+  (void)c.read();
+  for (int i = 0; i < 2; ++i) c.send_line(R"({"class":"ANNOTATE","id":"20250301-101502-gyro","note":"n"})");
+  const json refused = c.request(R"({"class":"ANNOTATE","id":"20250301-101502-gyro","note":"n","tag":"x"})", "ERROR");
+  EXPECT_EQ(refused.at("tag"), "x");
+  EXPECT_THAT(refused.at("message").get<std::string>(), ::testing::HasSubstr("already has 100 annotations"));
+  int forwarded = 0;
+  Command command;
+  while (commands_.try_pop(command)) ++forwarded;
+  EXPECT_EQ(forwarded, 2);
 }
 
 }  // namespace
