@@ -22,6 +22,9 @@ option(GYROD_WERROR "Treat warnings as errors" ON)
 set(GYROD_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 option(GYROD_BUILD_TESTS "Build the test suite" ON)
 option(GYROD_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer executables of the fuzz harnesses (tests/fuzz; clang only, scripts/run-fuzz).
+# Never part of CI: a normal build replays the harnesses' seed corpus instead.
+option(GYROD_FUZZ "Build the libFuzzer targets (clang)" OFF)
 # Unity builds compile a folder's sources in batches: the heavy headers (nlohmann,
 # CLI11, Eigen, OpenCV, GoogleTest) are parsed and their templates instantiated once per
 # batch instead of once per file, which halves a clean build (the CI's cost). Turn it
@@ -51,6 +54,9 @@ endif()
 if(GYROD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GYROD_BUILD_TESTS OR GYROD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(GYROD_BUILD_BENCH)
   add_subdirectory(bench)

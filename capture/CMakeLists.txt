@@ -22,6 +22,7 @@ add_library(gyrod_capture STATIC
   grey_decoder.cpp
   mjpeg_encoder.cpp
   pixel_format.cpp
+  timestamp_guard.cpp
   timestamp_source.cpp
   log.cpp
   open_capture.cpp

@@ -122,7 +122,8 @@ CaptureCounters Capture::counters() const {
   c.errors = errors_.load();
   c.corrupt = corrupt_capture_.load() + corrupt_decode_.load();
   c.queue_drops = queue_drops_.load();
-  c.lost = c.sequence_gaps + c.errors + c.corrupt + c.queue_drops;
+  c.timestamp_jumps = timestamp_jumps_.load();
+  c.lost = c.sequence_gaps + c.errors + c.corrupt + c.queue_drops + c.timestamp_jumps;
   c.stray_buffers = stray_.load();
   c.stalls = stalls_.load();
   c.device_losses = losses_.load();
@@ -168,6 +169,7 @@ void Capture::open_session(bool reopen) {
   in_driver_count_ = static_cast<int>(count);
   format_ = granted.format;
   tracker_.new_session();
+  timestamps_.new_session();
   timestamp_fallback_logged_ = false;
   {
     const std::lock_guard lock(info_mutex_);
@@ -252,9 +254,19 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
     return;
   }
   const bool driver_clock = (buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-  const std::int64_t t_us = driver_clock ? static_cast<std::int64_t>(buffer.timestamp.tv_sec) * 1000000 +
-                                               static_cast<std::int64_t>(buffer.timestamp.tv_usec)
-                                         : monotonic_now_us();
+  // The timestamp is checked before anything uses it (timestamp_guard.hpp): converted
+  // only if it is in range, and a jump is dropped as a gap, never an overflow.
+  std::int64_t raw_us = monotonic_now_us();
+  bool convertible = true;
+  if (driver_clock) {
+    const auto sec = static_cast<std::int64_t>(buffer.timestamp.tv_sec);
+    const auto usec = static_cast<std::int64_t>(buffer.timestamp.tv_usec);
+    constexpr std::int64_t kMaxSec = kMaxTimestampUs / 1000000;
+    convertible = sec >= -kMaxSec && sec <= kMaxSec && usec > -1000000 && usec < 1000000;
+    raw_us = convertible ? sec * 1000000 + usec : 0;
+  }
+  const TimestampGuard::Step checked = timestamps_.next(raw_us, convertible);
+  const std::int64_t t_us = checked.t_us;
   if (!driver_clock && !timestamp_fallback_logged_) {
     timestamp_fallback_logged_ = true;
     logf(settings_.log, LogLevel::warning,
@@ -282,6 +294,25 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
   }
   last_frame_at_ = Clock::now();
   if (state_.load() == CaptureState::stalled) set_state(CaptureState::streaming, "frames arrive again");
+
+  if (checked.kind != TimestampGuard::Step::Kind::ok) {
+    ++timestamp_jumps_;
+    if (timestamp_jumps_logged_++ < 10) {
+      if (checked.kind == TimestampGuard::Step::Kind::invalid) {
+        logf(settings_.log, LogLevel::warning,
+             "capture %s: frame %lld has an impossible timestamp (%lld s); the frame is dropped (a gap)",
+             settings_.device_path.c_str(), static_cast<long long>(step.sequence),
+             static_cast<long long>(buffer.timestamp.tv_sec));
+      } else {
+        logf(settings_.log, LogLevel::warning,
+             "capture %s: frame %lld's timestamp jumps by %+.6g s; the frame is dropped (a gap) and the timeline "
+             "continues",
+             settings_.device_path.c_str(), static_cast<long long>(step.sequence), checked.jump_s);
+      }
+    }
+    requeue(index);
+    return;
+  }
 
   if ((buffer.flags & V4L2_BUF_FLAG_ERROR) != 0) {
     ++errors_;

@@ -41,6 +41,7 @@
 #include "capture/mapped_buffers.hpp"
 #include "capture/raw_buffer.hpp"
 #include "capture/sequence_tracker.hpp"
+#include "capture/timestamp_guard.hpp"
 #include "capture/unique_fd.hpp"
 #include "capture/v4l2_camera.hpp"
 
@@ -163,6 +164,7 @@ class Capture {
   std::atomic<std::int64_t> corrupt_capture_{0};
   std::atomic<std::int64_t> corrupt_decode_{0};
   std::atomic<std::int64_t> queue_drops_{0};
+  std::atomic<std::int64_t> timestamp_jumps_{0};
   std::atomic<std::int64_t> stray_{0};
   std::atomic<std::int64_t> stalls_{0};
   std::atomic<std::int64_t> losses_{0};
@@ -178,6 +180,8 @@ class Capture {
   FrameFormat format_;
   std::uint64_t generation_ = 0;
   SequenceTracker tracker_;
+  TimestampGuard timestamps_;
+  int timestamp_jumps_logged_ = 0;
   bool last_clock_driver_ = true;
   TimestampSource last_timestamp_source_ = TimestampSource::unknown;
   bool timestamp_fallback_logged_ = false;

@@ -52,6 +52,9 @@ FakeV4l2Device::FakeV4l2Device(std::unique_ptr<FrameSource> source, FakeDeviceCo
       fps_(source_->nominal_fps()),
       controls_(config_.controls),
       encoder_(config_.mjpeg_quality, config_.mjpeg_huffman_tables) {
+  // Whatever the source read from a file: no buffer of zero or 4 GiB (mmap EINVAL for
+  // ever), no frame beyond the size cap.
+  validate_frame_format(native_, source_description_);
   if (config_.formats.empty()) {
     offered_.push_back(native_.pixel_format);
   } else {
@@ -772,10 +775,17 @@ void FakeV4l2Device::fill(const SourceFrame& frame, std::span<const std::uint8_t
   b.info.flags = config_.monotonic_timestamps ? source_flags : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN;
   if (error_flag) b.info.flags |= V4L2_BUF_FLAG_ERROR;
   b.info.sequence = static_cast<std::uint32_t>(static_cast<std::uint64_t>(frame.sequence) + config_.sequence_base);
+  // Whatever the source's time (a recording may hold INT64_MIN): floor division
+  // without overflow; the capture judges whether the time makes sense.
   const std::int64_t t_us = config_.timestamps == FakeTimestamps::source ? frame.timestamp_us : monotonic_now_us();
-  b.info.timestamp.tv_sec = static_cast<time_t>(t_us >= 0 ? t_us / 1000000 : (t_us - 999999) / 1000000);
-  b.info.timestamp.tv_usec =
-      static_cast<suseconds_t>(t_us - static_cast<std::int64_t>(b.info.timestamp.tv_sec) * 1000000);
+  std::int64_t sec = t_us / 1000000;
+  std::int64_t usec = t_us % 1000000;
+  if (usec < 0) {
+    sec -= 1;
+    usec += 1000000;
+  }
+  b.info.timestamp.tv_sec = static_cast<time_t>(sec);
+  b.info.timestamp.tv_usec = static_cast<suseconds_t>(usec);
   b.state = Buffer::State::done;
   done_.push_back(index);
   ++stats_.frames_delivered;
@@ -863,7 +873,11 @@ void FakeV4l2Device::driver_loop() {
         }
         anchor_ = now;
       }
-      const auto offset_us = static_cast<double>(staged.timestamp_us - first_timestamp_us_) / config_.pacing.speed;
+      // In doubles and bounded (+-1e12 us, 11 days): any two source times, however
+      // absurd, give a schedule, never an overflow.
+      const double offset_us = std::clamp(
+          (static_cast<double>(staged.timestamp_us) - static_cast<double>(first_timestamp_us_)) / config_.pacing.speed,
+          -1e12, 1e12);
       const auto due =
           *anchor_ + pause_ +
           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::micro>(offset_us));

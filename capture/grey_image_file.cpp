@@ -5,6 +5,7 @@
 #include <string>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "capture/media_module.hpp"
@@ -19,11 +20,21 @@ namespace gyrod::capture {
 namespace {
 
 void read_whole_file(const std::filesystem::path& path, std::vector<std::uint8_t>& bytes) {
-  const UniqueFd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  // O_NONBLOCK: a FIFO must not hang the open; regular files ignore it.
+  const UniqueFd fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
   if (!fd) throw InputError(path.string() + ": cannot open (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd.get(), &st) != 0) throw InputError(path.string() + ": cannot stat (" + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode)) throw InputError(path.string() + ": not a regular file (a device, a FIFO?): not an image");
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxImageFileBytes) {
+    throw InputError(path.string() + ": " + std::to_string(st.st_size >> 20) +
+                     " MiB, larger than an image file gyrod reads (" + std::to_string(kMaxImageFileBytes >> 20) +
+                     " MiB)");
+  }
   bytes.clear();
   std::size_t size = 0;
   while (true) {
+    if (size >= kMaxImageFileBytes) throw InputError(path.string() + ": grows while it is read: not an image");
     if (bytes.size() < size + 65536) bytes.resize(size + 65536);
     const ssize_t n = ::read(fd.get(), bytes.data() + size, bytes.size() - size);
     if (n < 0 && errno == EINTR) continue;
@@ -36,18 +47,18 @@ void read_whole_file(const std::filesystem::path& path, std::vector<std::uint8_t
 
 }  // namespace
 
-void GreyImageFileReader::read(const std::filesystem::path& path, cv::Mat& grey) {
+void GreyImageFileReader::read(const std::filesystem::path& path, cv::Mat& grey, const codec::ImageLimits& limits) {
   read_whole_file(path, bytes_);
   try {
     switch (codec::image_kind(bytes_)) {
       case codec::ImageKind::png:
-        codec::decode_png_grey(bytes_, grey, scratch_);
+        codec::decode_png_grey(bytes_, grey, scratch_, limits);
         return;
       case codec::ImageKind::jpeg:
-        jpeg_.decode_grey(bytes_, grey);
+        jpeg_.decode_grey(bytes_, grey, limits);
         return;
       case codec::ImageKind::pnm:
-        codec::decode_pnm_grey(bytes_, grey, scratch_);
+        codec::decode_pnm_grey(bytes_, grey, scratch_, limits);
         return;
       case codec::ImageKind::other:
         break;
@@ -59,6 +70,13 @@ void GreyImageFileReader::read(const std::filesystem::path& path, cv::Mat& grey)
   std::string why;
   if (!media_module().read_grey_image(path.string(), grey, why)) {
     throw InputError(path.string() + ": not PNG, JPEG or PGM, and OpenCV cannot read it either (" + why + ")");
+  }
+  // OpenCV checked the size against the cap before decoding (media_module.cpp sets its
+  // limits); the expected size can only be checked now.
+  try {
+    codec::check_image_size(static_cast<std::uint32_t>(grey.cols), static_cast<std::uint32_t>(grey.rows), limits);
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ": " + e.what());
   }
 }
 

@@ -57,6 +57,9 @@ Reader::Reader(fs::path directory) : directory_(std::move(directory)) {
     const char* last = line.data() + line.size();
     const auto [p, ec] = std::from_chars(first, last, e.t_s);
     if (ec != std::errc() || p != last || !std::isfinite(e.t_s)) fail("t must be a decimal number of seconds");
+    if (std::abs(e.t_s) > kMaxAbsTime_s) {
+      fail("t = " + line.substr(comma + 1) + " is not a time gyrod takes (|t| at most 9e9 s)");
+    }
     if (!entries_.empty() && !(e.t_s > entries_.back().t_s)) {
       fail("times must increase (t = " + line.substr(comma + 1) + " after " + std::to_string(entries_.back().t_s) +
            ")");
@@ -84,7 +87,7 @@ Reader::Reader(fs::path directory) : directory_(std::move(directory)) {
 }
 
 void Reader::read(std::size_t index, cv::Mat& grey) {
-  images_.read(directory_ / entries_.at(index).file, grey);
+  images_.read(directory_ / entries_.at(index).file, grey, limits_);
 }
 
 }  // namespace gyrod::capture::image_sequence

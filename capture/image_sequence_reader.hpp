@@ -30,14 +30,22 @@ class Reader {
   [[nodiscard]] bool numbered_by_file_name() const { return numbered_by_file_name_; }
 
   /// Reads entry `index` as 8-bit grey (colour is converted). Throws InputError naming
-  /// the file and what is wrong with it; std::out_of_range for an index past the end.
+  /// the file and what is wrong with it (a size other than expect_size()'s is refused
+  /// before it is decoded); std::out_of_range for an index past the end.
   void read(std::size_t index, cv::Mat& grey);
+  /// Every frame from now on must have this size (the first frame's).
+  void expect_size(std::uint32_t width_px, std::uint32_t height_px) { limits_ = {width_px, height_px}; }
+
+  /// The largest |t| a frames.csv may hold: any two times then differ by an exact
+  /// number of microseconds (capture/timestamp_guard.hpp).
+  static constexpr double kMaxAbsTime_s = 9.0e9;
 
  private:
   std::filesystem::path directory_;
   std::vector<Entry> entries_;
   bool numbered_by_file_name_ = false;
   GreyImageFileReader images_;
+  codec::ImageLimits limits_;
 };
 
 }  // namespace gyrod::capture::image_sequence

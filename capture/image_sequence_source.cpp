@@ -17,6 +17,8 @@ ImageSequenceSource::ImageSequenceSource(const std::filesystem::path& directory,
   }
   format_ = packed_format(PixelFormat::grey, static_cast<std::uint32_t>(image_.cols),
                           static_cast<std::uint32_t>(image_.rows));
+  // A later frame of another size is refused from its header, before it is decoded.
+  reader_.expect_size(format_.width_px, format_.height_px);
   const auto& e = reader_.entries();
   if (e.size() >= 2 && e.back().t_s > e.front().t_s) {
     // Frames per second of the nominal schedule, lost frames included.

@@ -6,6 +6,7 @@
 
 #include <dlfcn.h>
 
+#include "codec/image_limits.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -19,8 +20,20 @@ struct LoadedModule {
   std::string failure;  // why no candidate loaded, one line per place looked
 };
 
+// OpenCV's image readers check a file's declared size against these before they
+// allocate; they read them once, when libopencv_imgcodecs loads with the module. Set
+// here, once, before the dlopen() (an administrator's own setting is kept).
+void limit_opencv_image_size() {
+  const std::string side = std::to_string(codec::kMaxImageSidePx);
+  const std::string pixels = std::to_string(codec::kMaxImagePixels);
+  ::setenv("OPENCV_IO_MAX_IMAGE_WIDTH", side.c_str(), 0);
+  ::setenv("OPENCV_IO_MAX_IMAGE_HEIGHT", side.c_str(), 0);
+  ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", pixels.c_str(), 0);
+}
+
 LoadedModule load() {
   LoadedModule loaded;
+  limit_opencv_image_size();
   for (const fs::path& directory : media_module_candidates()) {
     const fs::path file = directory / kMediaModuleFile;
     std::error_code error;

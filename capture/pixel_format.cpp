@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "codec/image_limits.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::capture {
@@ -74,6 +75,27 @@ FrameFormat packed_format(PixelFormat format, std::uint32_t width_px, std::uint3
   // MJPEG: a UVC camera announces its own maximum; 2 bytes per pixel bounds any sane JPEG.
   f.size_image = format == PixelFormat::mjpeg ? width_px * height_px * 2 : f.bytes_per_line * height_px;
   return f;
+}
+
+void validate_frame_format(const FrameFormat& f, std::string_view what) {
+  const std::string prefix = std::string(what) + ": ";
+  try {
+    codec::check_image_size(f.width_px, f.height_px, {});
+  } catch (const InputError& e) {
+    throw InputError(prefix + "its frames: " + e.what());
+  }
+  const std::uint64_t row = static_cast<std::uint64_t>(f.width_px) * bytes_per_pixel(f.pixel_format);
+  if (f.pixel_format != PixelFormat::mjpeg && (f.bytes_per_line < row || f.bytes_per_line > 4 * row + 1024)) {
+    throw InputError(prefix + std::to_string(f.bytes_per_line) + " bytes per line for " + std::to_string(f.width_px) +
+                     " px wide " + std::string(to_string(f.pixel_format)) + " frames");
+  }
+  const std::uint64_t frame =
+      f.pixel_format == PixelFormat::mjpeg ? 1 : static_cast<std::uint64_t>(f.bytes_per_line) * f.height_px;
+  if (f.size_image < frame || f.size_image > kMaxFrameBytes) {
+    throw InputError(prefix + "a buffer size (size_image) of " + std::to_string(f.size_image) + " bytes for " +
+                     std::to_string(f.width_px) + "x" + std::to_string(f.height_px) +
+                     " frames (at least a frame, at most " + std::to_string(kMaxFrameBytes >> 20) + " MiB)");
+  }
 }
 
 }  // namespace gyrod::capture

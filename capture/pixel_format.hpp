@@ -52,4 +52,13 @@ struct FrameFormat {
 /// The format a well-behaved driver reports for width x height (bytes_per_line, size_image).
 [[nodiscard]] FrameFormat packed_format(PixelFormat format, std::uint32_t width_px, std::uint32_t height_px);
 
+/// Largest buffer a frame may need (a recording's payload limit too).
+inline constexpr std::uint32_t kMaxFrameBytes = 64U << 20;
+
+/// The one check of a frame format that did not come from a driver (a recording's
+/// header, an image sequence, a video file): a size within codec/image_limits.hpp's
+/// cap, rows at least as long as the pixels, a buffer size that holds a frame and is at
+/// most kMaxFrameBytes. Throws InputError naming `what` and the bad field.
+void validate_frame_format(const FrameFormat& format, std::string_view what);
+
 }  // namespace gyrod::capture

@@ -1,5 +1,8 @@
 #include "capture/recording_source.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
@@ -21,15 +24,29 @@ RecordingSource::RecordingSource(const std::filesystem::path& path, LogSink log)
   format_.width_px = pending_.width_px;
   format_.height_px = pending_.height_px;
   format_.bytes_per_line = pending_.bytes_per_line;
-  format_.size_image = packed_format(*kind, pending_.width_px, pending_.height_px).size_image;
+  const std::uint64_t packed = static_cast<std::uint64_t>(pending_.width_px) * pending_.height_px *
+                               (*kind == PixelFormat::mjpeg ? 2 : bytes_per_pixel(*kind));
+  format_.size_image = static_cast<std::uint32_t>(std::min<std::uint64_t>(packed, kMaxFrameBytes));
   const auto& meta = reader_.metadata();
   if (meta.contains("format") && meta["format"].is_object()) {
     const auto& f = meta["format"];
-    if (f.contains("fps") && f["fps"].is_number() && f["fps"].get<double>() > 0.0) fps_ = f["fps"].get<double>();
+    if (f.contains("fps") && f["fps"].is_number()) {
+      const double fps = f["fps"].get<double>();
+      if (std::isfinite(fps) && fps > 0.0 && fps <= 1000.0) fps_ = fps;
+    }
     if (f.contains("size_image") && f["size_image"].is_number_unsigned()) {
-      format_.size_image = std::max(format_.size_image, f["size_image"].get<std::uint32_t>());
+      // The camera's buffer size, a hint: taken only if it is one (a header may say 4 GiB).
+      const auto recorded = f["size_image"].get<std::uint64_t>();
+      if (recorded <= kMaxFrameBytes) {
+        format_.size_image = std::max(format_.size_image, static_cast<std::uint32_t>(recorded));
+      } else {
+        logf(log_, LogLevel::warning, "recording %s: the header's size_image %llu is not a buffer size; ignored",
+             path.c_str(), static_cast<unsigned long long>(recorded));
+      }
     }
   }
+  format_.size_image = std::max(format_.size_image, static_cast<std::uint32_t>(pending_payload_.size()));
+  validate_frame_format(format_, "recording " + path.string());
 }
 
 bool RecordingSource::next(SourceFrame& frame) {
@@ -48,6 +65,11 @@ bool RecordingSource::next(SourceFrame& frame) {
         pending_.height_px != format_.height_px || pending_.bytes_per_line != format_.bytes_per_line) {
       logf(log_, LogLevel::warning, "recording %s: frame %lld has another format; skipped", path_.c_str(),
            static_cast<long long>(pending_.sequence));
+      continue;
+    }
+    if (pending_payload_.size() > format_.size_image) {
+      logf(log_, LogLevel::warning, "recording %s: frame %lld is larger (%zu bytes) than its buffers; skipped",
+           path_.c_str(), static_cast<long long>(pending_.sequence), pending_payload_.size());
       continue;
     }
     frame.bytes.swap(pending_payload_);

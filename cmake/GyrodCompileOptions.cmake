@@ -20,6 +20,15 @@ if(GYROD_SANITIZE)
   add_compile_definitions(GYROD_SANITIZED=1)
 endif()
 
+if(GYROD_FUZZ)
+  # Coverage feedback for libFuzzer in every library the harnesses reach; the harness
+  # executables add -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GYROD_FUZZ needs clang (CC=clang-14 CXX=clang++-14); scripts/run-fuzz sets it up")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # gyrod_target_defaults(<target>): the project's warning set and include root.
 function(gyrod_target_defaults target)
   target_link_libraries(${target} PRIVATE gyrod_compile_options)

@@ -8,6 +8,7 @@ pkg_check_modules(LIBEXIF REQUIRED IMPORTED_TARGET libexif)
 add_library(gyrod_codec STATIC
   turbojpeg_handle.cpp
   image_kind.cpp
+  image_limits.cpp
   jpeg_codec.cpp
   exif_orientation.cpp
   png_codec.cpp

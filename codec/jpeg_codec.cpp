@@ -7,7 +7,7 @@
 
 namespace gyrod::codec {
 
-void JpegCodec::decode_grey(std::span<const std::uint8_t> jpeg, cv::Mat& grey) {
+void JpegCodec::decode_grey(std::span<const std::uint8_t> jpeg, cv::Mat& grey, const ImageLimits& limits) {
   if (!decompressor_) decompressor_ = make_jpeg_decompressor();
   const auto size = static_cast<unsigned long>(jpeg.size());
   int width = 0;
@@ -20,13 +20,18 @@ void JpegCodec::decode_grey(std::span<const std::uint8_t> jpeg, cv::Mat& grey) {
   if (colorspace == TJCS_CMYK || colorspace == TJCS_YCCK) {
     throw InputError("a CMYK JPEG (a print file, not a camera frame): save it as greyscale or RGB");
   }
+  if (width <= 0 || height <= 0) throw InputError("a JPEG without pixels");
+  const int orientation = exif_orientation(jpeg);
+  const bool sideways = orientation >= 5 && orientation <= 8;  // turned upright, width and height swap
+  check_image_size(static_cast<std::uint32_t>(sideways ? height : width),
+                   static_cast<std::uint32_t>(sideways ? width : height), limits);
   grey.create(height, width, CV_8UC1);
   // A warning (a truncated or damaged file) is a failure: a frame half grey would be read as data.
   if (tjDecompress2(decompressor_.get(), jpeg.data(), size, grey.data, width, static_cast<int>(grey.step[0]), height,
                     TJPF_GRAY, TJFLAG_STOPONWARNING) != 0) {
     throw InputError(std::string("a damaged JPEG (") + tjGetErrorStr2(decompressor_.get()) + ")");
   }
-  apply_exif_orientation(exif_orientation(jpeg), grey);
+  apply_exif_orientation(orientation, grey);
 }
 
 std::span<const std::uint8_t> JpegCodec::encode_grey(const cv::Mat& grey, int quality) {

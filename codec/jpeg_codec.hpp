@@ -10,6 +10,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "codec/image_limits.hpp"
 #include "codec/turbojpeg_handle.hpp"
 
 namespace gyrod::codec {
@@ -17,8 +18,9 @@ namespace gyrod::codec {
 class JpegCodec {
  public:
   /// Decodes a baseline or progressive JPEG into `grey` (CV_8UC1). Throws InputError
-  /// with libjpeg-turbo's reason for a corrupt or truncated file, or a CMYK one.
-  void decode_grey(std::span<const std::uint8_t> jpeg, cv::Mat& grey);
+  /// with libjpeg-turbo's reason for a corrupt or truncated file, or a CMYK one, and
+  /// before allocating anything for a size `limits` does not take (the upright size).
+  void decode_grey(std::span<const std::uint8_t> jpeg, cv::Mat& grey, const ImageLimits& limits = {});
 
   /// Encodes `grey` (CV_8UC1) at `quality` 1..100; the bytes stay valid until the next
   /// call. Throws InputError for a bad quality or image, SystemError if libjpeg-turbo fails.

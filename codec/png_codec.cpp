@@ -22,11 +22,12 @@ struct PngImage {
 
 }  // namespace
 
-void decode_png_grey(std::span<const std::uint8_t> png, cv::Mat& grey, cv::Mat& scratch) {
+void decode_png_grey(std::span<const std::uint8_t> png, cv::Mat& grey, cv::Mat& scratch, const ImageLimits& limits) {
   PngImage p;
   if (png_image_begin_read_from_memory(&p.image, png.data(), png.size()) == 0) {
     throw InputError(std::string("not a readable PNG (libpng: ") + p.image.message + ")");
   }
+  check_image_size(p.image.width, p.image.height, limits);
   const bool colour = (p.image.format & PNG_FORMAT_FLAG_COLOR) != 0;
   const bool sixteen_bit = (p.image.format & PNG_FORMAT_FLAG_LINEAR) != 0;
   const auto rows = static_cast<int>(p.image.height);

@@ -9,11 +9,15 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "codec/image_limits.hpp"
+
 namespace gyrod::codec {
 
 /// Decodes into `grey` (CV_8UC1), using `scratch` for colour or 16-bit files. Throws
-/// InputError with libpng's reason.
-void decode_png_grey(std::span<const std::uint8_t> png, cv::Mat& grey, cv::Mat& scratch);
+/// InputError with libpng's reason, or before allocating anything for a size `limits`
+/// does not take.
+void decode_png_grey(std::span<const std::uint8_t> png, cv::Mat& grey, cv::Mat& scratch,
+                     const ImageLimits& limits = {});
 
 /// Encodes `grey` (CV_8UC1) into `out`, favouring speed over size (PNG is lossless at
 /// any level). Throws InputError for a bad image, SystemError if libpng fails.

@@ -59,7 +59,7 @@ class PnmScanner {
 
 }  // namespace
 
-void decode_pnm_grey(std::span<const std::uint8_t> pnm, cv::Mat& grey, cv::Mat& scratch) {
+void decode_pnm_grey(std::span<const std::uint8_t> pnm, cv::Mat& grey, cv::Mat& scratch, const ImageLimits& limits) {
   if (pnm.size() < 2 || pnm[0] != 'P') throw InputError("not a PGM/PPM file");
   const char kind = static_cast<char>(pnm[1]);
   const bool colour = kind == '3' || kind == '6';
@@ -69,14 +69,22 @@ void decode_pnm_grey(std::span<const std::uint8_t> pnm, cv::Mat& grey, cv::Mat& 
   const std::uint32_t width = scan.number("width");
   const std::uint32_t height = scan.number("height");
   const std::uint32_t maxval = scan.number("maxval");
-  if (width == 0 || height == 0 || width > 65535 || height > 65535) {
-    throw InputError("PGM/PPM: size " + std::to_string(width) + "x" + std::to_string(height) + " out of range");
+  try {
+    check_image_size(width, height, limits);
+  } catch (const InputError& e) {
+    throw InputError(std::string("PGM/PPM: ") + e.what());
   }
   if (maxval == 0 || maxval > 65535) throw InputError("PGM/PPM: maxval " + std::to_string(maxval) + " not in 1..65535");
   const int channels = colour ? 3 : 1;
   const bool wide = maxval > 255;
-  scratch.create(static_cast<int>(height), static_cast<int>(width), CV_MAKETYPE(wide ? CV_16U : CV_8U, channels));
   const std::size_t samples = static_cast<std::size_t>(width) * height * static_cast<std::size_t>(channels);
+  // A binary raster must be in the file before memory is taken for it; an ASCII one
+  // needs at least a digit per sample.
+  if (pnm.size() < samples * (ascii ? 1U : (wide ? 2U : 1U))) {
+    throw InputError("PGM/PPM: truncated (" + std::to_string(pnm.size()) + " bytes for " + std::to_string(width) + "x" +
+                     std::to_string(height) + " pixels)");
+  }
+  scratch.create(static_cast<int>(height), static_cast<int>(width), CV_MAKETYPE(wide ? CV_16U : CV_8U, channels));
   if (ascii) {
     for (std::size_t i = 0; i < samples; ++i) {
       const std::uint32_t v = scan.number("sample");

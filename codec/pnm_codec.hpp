@@ -9,11 +9,15 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "codec/image_limits.hpp"
+
 namespace gyrod::codec {
 
 /// Decodes into `grey` (CV_8UC1); samples with a maxval other than 255 are scaled to
-/// 0..255, colour converted with OpenCV's weights. Throws InputError naming what is wrong.
-void decode_pnm_grey(std::span<const std::uint8_t> pnm, cv::Mat& grey, cv::Mat& scratch);
+/// 0..255, colour converted with OpenCV's weights. Throws InputError naming what is wrong
+/// (a size `limits` does not take before anything is allocated).
+void decode_pnm_grey(std::span<const std::uint8_t> pnm, cv::Mat& grey, cv::Mat& scratch,
+                     const ImageLimits& limits = {});
 
 /// Encodes `grey` (CV_8UC1) as a binary PGM (P5, maxval 255) into `out`.
 void encode_pgm(const cv::Mat& grey, std::vector<std::uint8_t>& out);

@@ -2,6 +2,7 @@
 add_library(gyrod_config STATIC
   config.cpp
   config_loader.cpp
+  readout_settings.cpp
   source_uri.cpp
   toml_section.cpp
 )

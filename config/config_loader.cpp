@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "config/readout_settings.hpp"
 #include "config/source_uri.hpp"
 #include "config/toml_section.hpp"
 #include "core/error.hpp"
@@ -69,7 +70,7 @@ void read_sim(TomlSection s, Config& c) {
   c.sim.seed = static_cast<std::uint64_t>(seed);
   read_pacing(s, "speed", c.sim.speed);
   s.number("duration_s", c.sim.duration_s, {0.0, 86400.0, true}, "seconds of simulated time");
-  s.number("fps", c.sim.fps, {0.0, 1000.0, true}, "simulated frames per second");
+  s.number("fps", c.sim.fps, {0.1, 1000.0, true}, "simulated frames per second");
   s.finish();
 }
 
@@ -288,6 +289,44 @@ void read_site(TomlSection s, Config& c) {
   s.finish();
 }
 
+// The values the readout would refuse at start, refused here with their position: the
+// readout's own checks (core::readout::check) on the readout's own mapping.
+void check_readout(const toml::table* root, const Config& c, Diagnostics& diagnostics) {
+  if (root == nullptr) return;
+  core::readout::ReadoutConfig readout;
+  try {
+    readout = readout_settings(c);
+  } catch (const InputError&) {
+    return;  // a bad word (tick_masking) is reported where it was read
+  }
+  if (c.source.kind == SourceConfig::Kind::v4l2) readout.image_height_px = c.camera.height_px;
+  std::vector<std::string> reported;
+  core::readout::check(readout, [&](std::string_view readout_key, std::string_view expected) {
+    const std::string key(config_key_of_readout_key(readout_key));
+    if (std::find(reported.begin(), reported.end(), key) != reported.end()) return;  // one message per key
+    reported.push_back(key);
+    for (const auto& m : diagnostics.messages) {
+      if (m.find(" " + key + ": ") != std::string::npos) return;  // the loader's own check said it already
+    }
+    const toml::node* node = root->at_path(key).node();
+    const std::string section = key.substr(0, key.find('.'));
+    const toml::node* table = root->get(section);
+    const toml::source_region where =
+        node != nullptr ? node->source() : (table != nullptr ? table->source() : toml::source_region{});
+    std::string text = key + ": ";
+    if (readout_key == "pointer.tick_mask_half_width_px") {
+      text += "too small for the readout's tick mask (" + std::string(readout_key) + " " + std::string(expected) + ")";
+    } else {
+      text += std::string(expected) + " (the pointer readout's limit)";
+    }
+    if (key == "pointer.rows") {
+      text += "; it is [" + std::to_string(c.pointer.rows[0]) + ", " + std::to_string(c.pointer.rows[1]) + "]";
+      if (readout.image_height_px > 0) text += ", camera.height_px " + std::to_string(readout.image_height_px);
+    }
+    diagnostics.add(where, text);
+  });
+}
+
 Config read_document(const toml::table* root, Diagnostics& diagnostics) {
   Config c;
   TomlSection top(root, "", diagnostics);
@@ -303,6 +342,7 @@ Config read_document(const toml::table* root, Diagnostics& diagnostics) {
   read_measurement(top.section("measurement"), c);
   read_site(top.section("site"), c);
   top.finish();
+  check_readout(root, c, diagnostics);
   return c;
 }
 

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include <poll.h>
 #include <sys/eventfd.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 
+#include "capture/recording_format.hpp"
 #include "capture/recording_writer.hpp"
 #include "capture/thread_name.hpp"
 #include "core/error.hpp"
@@ -43,6 +45,12 @@ bool plain_file_name(const std::string& file, const char* extension, std::string
   const std::string_view ext(extension);
   if (name.size() < ext.size() || name.compare(name.size() - ext.size(), ext.size(), ext) != 0) name += extension;
   return true;
+}
+
+std::optional<std::uint64_t> free_bytes_of(const std::string& path) {
+  struct statvfs fs {};
+  if (::statvfs(path.c_str(), &fs) != 0) return std::nullopt;
+  return static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
 }
 
 std::string describe(const SystemError& e) {
@@ -97,6 +105,7 @@ class FrameRecorder::Writer {
   void write_frame(const FrameRing::Entry& e);
   void write_snapshot(const FrameRing::Entry& e);
   void maintain(Clock::time_point now);
+  void look_at_free_space();
   std::string directory(const char* sub);
   void report(Outcome o) { owner_.outcomes_.push(std::move(o)); }
 
@@ -112,6 +121,10 @@ class FrameRecorder::Writer {
   bool unsynced_ = false;
   Clock::time_point last_sync_{};
   Clock::time_point last_space_check_{};
+  /// Bytes that may still be written before the disk has only min_free_bytes left, as of
+  /// the last look (statvfs), less what was written since: checked before every frame,
+  /// so a fast recording stops at the threshold, not a second of frames below it.
+  std::uint64_t space_budget_ = 0;
   struct ExpectedSnapshot {
     std::uint64_t job = 0;
     std::string file;
@@ -203,6 +216,7 @@ void FrameRecorder::Writer::start(const Control& c) {
   failed_ = false;
   frames_ = 0;
   bytes_ = file_->bytes_written();
+  look_at_free_space();
   first_us_.reset();
   unsynced_ = false;
   last_sync_ = last_space_check_ = Clock::now();
@@ -260,8 +274,30 @@ void FrameRecorder::Writer::drain() {
   }
 }
 
+void FrameRecorder::Writer::look_at_free_space() {
+  last_space_check_ = Clock::now();
+  const auto free = owner_.settings_.free_bytes ? owner_.settings_.free_bytes(path_) : free_bytes_of(path_);
+  if (!free) {
+    space_budget_ = std::numeric_limits<std::uint64_t>::max();  // unknown: the write itself will tell
+    return;
+  }
+  space_budget_ = *free > owner_.settings_.min_free_bytes ? *free - owner_.settings_.min_free_bytes : 0;
+}
+
 void FrameRecorder::Writer::write_frame(const FrameRing::Entry& e) {
   if (e.tag.job != job_ || failed_ || !file_) return;  // a failed or finished recording's frames
+  const std::uint64_t needed = e.raw.bytes.size() + capture::recording::kFrameHeaderBytes;
+  if (needed > space_budget_) {
+    look_at_free_space();  // someone may have made room
+    if (needed > space_budget_) {
+      const auto free = owner_.settings_.free_bytes ? owner_.settings_.free_bytes(path_) : free_bytes_of(path_);
+      fail("the disk is nearly full (" + std::to_string(free.value_or(0) >> 20) + " MiB left, " +
+           std::to_string(owner_.settings_.min_free_bytes >> 20) +
+           " MiB are kept free); the recording stopped to leave room for the journal");
+      return;
+    }
+  }
+  space_budget_ -= needed;
   try {
     file_->append(e.raw);
   } catch (const InputError& error) {
@@ -317,17 +353,8 @@ void FrameRecorder::Writer::maintain(Clock::time_point now) {
     unsynced_ = false;
     last_sync_ = now;
   }
-  if (now - last_space_check_ >= std::chrono::seconds(1)) {
-    last_space_check_ = now;
-    struct statvfs fs {};
-    if (::statvfs(path_.c_str(), &fs) == 0) {
-      const std::uint64_t available = static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
-      if (available < owner_.settings_.min_free_bytes) {
-        fail("the disk is nearly full (" + std::to_string(available >> 20) +
-             " MiB left); the recording stopped to leave room for the journal");
-      }
-    }
-  }
+  // Other writers (the journal, a user) use the disk too: look again every second.
+  if (now - last_space_check_ >= std::chrono::seconds(1)) look_at_free_space();
 }
 
 // ---------------------------------------------------------------------------------

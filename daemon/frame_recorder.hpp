@@ -53,6 +53,9 @@ struct RecorderSettings {
   double sync_interval_s = 1.0;
   std::uint64_t min_free_bytes = std::uint64_t{64} << 20;  ///< a recording stops before the disk is this full
   std::chrono::milliseconds snapshot_timeout{5000};        ///< no frame this long: the snapshot fails
+  /// Bytes free for gyrod on the filesystem of `path` (statvfs's f_bavail); empty if
+  /// unknown. Tests replace it (a disk that fills up).
+  std::function<std::optional<std::uint64_t>(const std::string& path)> free_bytes;
 };
 
 /// When a recording stops by itself: the first of these reached (none: when asked to).

@@ -17,6 +17,7 @@
 #include "daemon/daemon.hpp"
 #include "daemon/gpiod_led_backend.hpp"
 #include "daemon/log.hpp"
+#include "daemon/pipeline_settings.hpp"
 #include "daemon/protocol.hpp"
 #include "daemon/systemd_notifier.hpp"
 
@@ -94,6 +95,11 @@ void apply_overrides(const Options& o, config::Config& c) {
 int check_config(const std::string& path) {
   try {
     const config::Config c = config::load_config_file(path);
+    try {
+      check_settings(c);  // what start-up checks too
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
     std::cout << path << ": ok (source " << config::to_uri(c.source) << ", socket " << c.socket.path << ", journal "
               << c.journal.directory << ")\n";
     return 0;
@@ -150,6 +156,12 @@ int gyrod_main(int argc, char** argv, const GyrodHooks& hooks) {
   try {
     if (!o.config_path.empty()) config = config::load_config_file(o.config_path);
     apply_overrides(o, config);
+    try {
+      check_settings(config);  // as --check-config does
+    } catch (const InputError& e) {
+      throw InputError((o.config_path.empty() ? std::string("the default configuration") : o.config_path) + ": " +
+                       e.what());
+    }
   } catch (const InputError& e) {
     std::cerr << "gyrod: " << e.what() << '\n';
     return kExitBadInput;

@@ -103,6 +103,12 @@ nlohmann::json MeasurementPipeline::capture_metadata() const {
   return info.valid ? to_json(info) : nlohmann::json::object();
 }
 
+std::optional<std::int64_t> MeasurementPipeline::source_frames_lost() const {
+  // Every frame that never became a FrameRecord: gaps, error buffers, corrupt payloads,
+  // queue drops, timestamp jumps (capture::CaptureCounters::lost).
+  return capture_ ? capture_->counters().lost : 0;
+}
+
 SourceState MeasurementPipeline::source_state() const {
   switch (capture_state_.load(std::memory_order_relaxed)) {
     case capture::CaptureState::opening:
@@ -167,7 +173,20 @@ void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord&
     record.position_sigma_incr = finite(reading_.sigma_incr);
   } else {
     record.reason = core::readout::name(reading_.status);
+    if (reading_.status == core::readout::ReadoutStatus::wrong_size) report_wrong_size(frame.grey());
   }
+}
+
+void MeasurementPipeline::report_wrong_size(const cv::Mat& grey) {
+  // Once per frame size: a config that does not fit the frames reads nothing, and says so.
+  if (grey.cols == wrong_size_cols_ && grey.rows == wrong_size_rows_) return;
+  wrong_size_cols_ = grey.cols;
+  wrong_size_rows_ = grey.rows;
+  log::error(
+      "the source's frames are %dx%d, and the pointer readout cannot use them (pointer.rows = [%d, %d], "
+      "scale.zero_px = %g): every such frame reads \"wrong_size\"; set pointer.rows inside the image "
+      "(docs/readout.md)",
+      grey.cols, grey.rows, config_.pointer.rows[0], config_.pointer.rows[1], config_.scale.zero_px);
 }
 
 void MeasurementPipeline::fill_fit(FrameRecord& record) const {

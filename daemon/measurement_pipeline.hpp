@@ -41,6 +41,7 @@ class MeasurementPipeline final : public Pipeline {
   void stop() override;
   bool set_frame_tap(FrameTap* tap) override;
   [[nodiscard]] nlohmann::json capture_metadata() const override;
+  [[nodiscard]] std::optional<std::int64_t> source_frames_lost() const override;
 
   /// The capture timestamp (s, on the capture's clock: Frame::timestamp_s) of the
   /// running measurement's first frame, where its t = 0; empty before that frame.
@@ -50,6 +51,7 @@ class MeasurementPipeline final : public Pipeline {
  private:
   void fill_reading(const capture::Frame& frame, FrameRecord& record);
   void fill_fit(FrameRecord& record) const;
+  void report_wrong_size(const cv::Mat& grey);
 
   config::Config config_;
   std::string source_;
@@ -66,6 +68,8 @@ class MeasurementPipeline final : public Pipeline {
   std::optional<double> first_timestamp_s_;
   double last_timestamp_s_ = 0.0;
   bool have_last_timestamp_ = false;
+  int wrong_size_cols_ = -1;  ///< the frame size last reported as unreadable
+  int wrong_size_rows_ = -1;
 };
 
 }  // namespace gyrod::daemon

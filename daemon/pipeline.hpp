@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +88,11 @@ class Pipeline {
   virtual bool set_frame_tap(FrameTap* tap) { return tap == nullptr; }
   /// The source's camera, format and controls as JSON (a recording's header). Any thread.
   [[nodiscard]] virtual nlohmann::json capture_metadata() const { return nlohmann::json::object(); }
+  /// Frames lost by the source so far, also those no later frame has shown yet (a
+  /// corrupt last frame, or a stream whose every frame was corrupt); empty if this
+  /// pipeline only knows it from its frames (PipelineFrame::source_frames_lost).
+  /// Processing thread.
+  [[nodiscard]] virtual std::optional<std::int64_t> source_frames_lost() const { return std::nullopt; }
 };
 
 /// Makes the pipeline for a configuration. Throws PipelineUnavailable if this gyrod

@@ -1,9 +1,13 @@
 #include "daemon/pipeline_settings.hpp"
 
+#include <algorithm>
+
 #include "capture/fault_plan.hpp"
 #include "capture/pixel_format.hpp"
+#include "config/readout_settings.hpp"
 #include "config/source_uri.hpp"
 #include "core/error.hpp"
+#include "sim/measurement_simulator.hpp"
 
 namespace gyrod::daemon {
 
@@ -42,6 +46,8 @@ sim::SimulationParams simulation_params(const config::Config& config) {
   params.seed = config.sim.seed;
   params.timing.duration_s = config.sim.duration_s;
   params.timing.fps = config.sim.fps;
+  // The preset's exposure (20 ms) must fit a frame: above 50 fps it is the frame time.
+  params.timing.exposure_s = std::min(params.timing.exposure_s, 1.0 / params.timing.fps);
   return params;
 }
 
@@ -84,26 +90,34 @@ capture::CaptureOptions capture_options(const config::Config& config) {
 }
 
 core::readout::ReadoutConfig readout_config(const config::Config& config) {
-  core::readout::ReadoutConfig r;
-  const bool sim = config.source.kind == config::SourceConfig::Kind::sim;
-  if (sim) {
+  core::readout::ReadoutConfig r = config::readout_settings(config);  // the loader checked this mapping
+  if (config.source.kind == config::SourceConfig::Kind::sim) {
     const sim::SceneParams scene = simulation_params(config).scene;
     r.scale = {scene.scale.zero_px, scene.scale.px_per_incr, scene.scale.sign};
     r.pointer_rows = {scene.pointer_top_px, scene.pointer_bottom_px};
     r.polarity = scene.polarity == sim::Polarity::bright_on_dark ? core::readout::Polarity::bright
                                                                  : core::readout::Polarity::dark;
-  } else {
-    r.scale = {config.scale.zero_px, config.scale.px_per_incr, config.scale.sign};
-    r.pointer_rows = {config.pointer.rows[0], config.pointer.rows[1]};
-    r.polarity = config.pointer.polarity == config::PointerConfig::Polarity::bright ? core::readout::Polarity::bright
-                                                                                    : core::readout::Polarity::dark;
   }
-  r.tuning.track_half_width_px = config.pointer.tracking_half_width_px;
-  r.tuning.min_contrast_dn = config.pointer.min_contrast_dn;
-  r.tuning.tick_masking = core::readout::parse_tick_masking(config.pointer.tick_masking, "pointer.tick_masking");
-  r.shift.compensate = config.scale.compensate_camera_shift;
   core::readout::validate(r);
   return r;
+}
+
+void check_settings(const config::Config& config) {
+  (void)capture_options(config);  // formats, controls, the drill's faults
+  (void)readout_config(config);
+  const double fps = config.source.kind == config::SourceConfig::Kind::sim ? config.sim.fps : config.camera.fps;
+  for (const auto kind :
+       {config::MeasurementKind::gyro, config::MeasurementKind::tape_zero, config::MeasurementKind::tracking}) {
+    MeasurementSetup setup;
+    setup.info.kind = kind;
+    setup.model = config.fit.of(kind);
+    setup.target_sigma_incr = config.fit.target_sigma_incr;
+    setup.robust = config.fit.robust;
+    (void)fit_config(setup, fps);
+  }
+  if (config.source.kind == config::SourceConfig::Kind::sim) {
+    const sim::MeasurementSimulator simulation(simulation_params(config));  // checks the timing
+  }
 }
 
 core::fit::FitConfig fit_config(const MeasurementSetup& setup, double frame_rate_hz) {

@@ -33,4 +33,9 @@ namespace gyrod::daemon {
 /// The fit of one measurement: the kind's defaults, then [fit] and [fit.<kind>].
 [[nodiscard]] core::fit::FitConfig fit_config(const MeasurementSetup& setup, double frame_rate_hz);
 
+/// Every mapping above (capture, readout, the fit of each kind, the simulation), run as
+/// start-up runs them: what gyrod --check-config and gyrod itself check before they
+/// open anything, so a config one accepts the other does not refuse. Throws InputError.
+void check_settings(const config::Config& config);
+
 }  // namespace gyrod::daemon

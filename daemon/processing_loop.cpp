@@ -1,5 +1,7 @@
 #include "daemon/processing_loop.hpp"
 
+#include <algorithm>
+
 #include <sys/stat.h>
 
 #include "daemon/json_writer.hpp"
@@ -48,6 +50,8 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
   r.info.kind = kind;
   r.info.started_utc = utc_iso8601(std::chrono::system_clock::now());
   r.info.metadata = metadata;
+  // Frames lost from here on count, whether or not a good frame follows them.
+  if (const auto lost = pipeline_.source_frames_lost()) r.lost_at_start = *lost;
   MeasurementSetup setup{r.info, config_.fit.of(kind), config_.fit.target_sigma_incr, config_.fit.robust};
   pipeline_.begin_measurement(setup);
   if (journal_ != nullptr) journal_->open(r.info);
@@ -74,6 +78,9 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   s.t_s = r.last_t_s;
   s.frames = r.frames;
   s.frames_lost = r.lost;
+  if (const auto lost = pipeline_.source_frames_lost(); lost && r.lost_at_start >= 0) {
+    s.frames_lost = std::max(s.frames_lost, *lost - r.lost_at_start);  // e.g. corrupt frames at the end
+  }
   s.end = reason;
   s.fit = pipeline_.end_measurement();
   if (journal_ != nullptr) {
@@ -134,7 +141,7 @@ void ProcessingLoop::on_frame(PipelineFrame& frame) {
     Running& r = *running_;
     if (r.lost_at_start < 0) r.lost_at_start = frame.source_frames_lost;
     ++r.frames;
-    r.lost = frame.source_frames_lost - r.lost_at_start;
+    r.lost = std::max(r.lost, frame.source_frames_lost - r.lost_at_start);
     r.last_t_s = record.t_s;
     record.measurement = r.info.id;
     record.frames_lost = r.lost;

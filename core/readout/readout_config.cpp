@@ -9,12 +9,6 @@ namespace gyrod::core::readout {
 
 namespace {
 
-void require(bool condition, std::string_view key, std::string_view expected) {
-  if (!condition) {
-    throw InputError("readout config: " + std::string(key) + " " + std::string(expected));
-  }
-}
-
 bool finite(double v) {
   return std::isfinite(v);
 }
@@ -61,7 +55,16 @@ std::string_view name(TickMasking masking) {
   return "unknown";
 }
 
-void validate(const ReadoutConfig& c) {
+void validate(const ReadoutConfig& config) {
+  check(config, [](std::string_view key, std::string_view expected) {
+    throw InputError("readout config: " + std::string(key) + " " + std::string(expected));
+  });
+}
+
+void check(const ReadoutConfig& c, const std::function<void(std::string_view key, std::string_view expected)>& report) {
+  const auto require = [&report](bool condition, std::string_view key, std::string_view expected) {
+    if (!condition) report(key, expected);
+  };
   require(finite(c.scale.zero_px) && std::abs(c.scale.zero_px) < 1e5, "scale.zero_px",
           "must be a finite image column (|zero_px| < 1e5)");
   require(finite(c.scale.px_per_incr) && c.scale.px_per_incr >= 2.0 && c.scale.px_per_incr <= 1000.0,

@@ -7,6 +7,7 @@
 // rows y0, y0 + 1, ..., y1 - 1 (y1 is one past the last row), as in the simulator and
 // in cv::Range.
 
+#include <functional>
 #include <string_view>
 
 namespace gyrod::core::readout {
@@ -90,5 +91,9 @@ struct ReadoutConfig {
 
 /// Throws InputError naming the first bad field by its TOML key and what is expected.
 void validate(const ReadoutConfig& config);
+/// The same checks, every bad field reported (key, what is expected) instead of thrown:
+/// the config loader places each at its line in the file (one validation for both).
+void check(const ReadoutConfig& config,
+           const std::function<void(std::string_view key, std::string_view expected)>& report);
 
 }  // namespace gyrod::core::readout

@@ -80,6 +80,16 @@ gyrod_add_gtest(daemon_pipeline_allocation_test
   LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
   LABELS threads)
 
+# Issue 16: gyrod attacked as a hostile local client would, and fed damaged inputs.
+gyrod_add_gtest(daemon_hardening_test
+  SOURCES hardening_daemon_test.cpp hardening_inputs_test.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support
+  LABELS threads)
+add_dependencies(daemon_hardening_test gyrod gyrod_with_test_fake_pipeline)
+target_compile_definitions(daemon_hardening_test PRIVATE
+  GYROD_BIN="$<TARGET_FILE:gyrod>"
+  GYROD_TEST_FAKE_BIN="$<TARGET_FILE:gyrod_with_test_fake_pipeline>")
+
 gyrod_add_gtest(daemon_pipeline_settings_test
   SOURCES pipeline_settings_test.cpp
   LIBS gyrod_daemon)
