@@ -306,7 +306,8 @@ void check_readout(const toml::table* root, const Config& c, Diagnostics& diagno
     if (std::find(reported.begin(), reported.end(), key) != reported.end()) return;  // one message per key
     reported.push_back(key);
     for (const auto& m : diagnostics.messages) {
-      if (m.find(" " + key + ": ") != std::string::npos) return;  // the loader's own check said it already
+      // The loader's own check said it already ("key = value: ..." or "key: ...").
+      if (m.find(" " + key + " ") != std::string::npos || m.find(" " + key + ":") != std::string::npos) return;
     }
     const toml::node* node = root->at_path(key).node();
     const std::string section = key.substr(0, key.find('.'));

@@ -1,5 +1,7 @@
 // The small parts of the capture: sequence rebasing, payload checks, the fault-plan,
 // pacing and source grammars, pixel formats and [camera] validation.
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "capture/camera_config.hpp"
@@ -9,6 +11,7 @@
 #include "capture/payload_check.hpp"
 #include "capture/pixel_format.hpp"
 #include "capture/sequence_tracker.hpp"
+#include "capture/timestamp_guard.hpp"
 #include "capture/timestamp_source.hpp"
 #include "core/error.hpp"
 
@@ -59,6 +62,76 @@ TEST(SequenceTracker, AReopenIsBridgedByTimeAndTheMeasuredInterval) {
   const auto other_clock = t.next(77, 5.0, false);  // no common clock: cannot estimate
   EXPECT_EQ(other_clock.sequence, 36);
   EXPECT_EQ(other_clock.missing, 0);
+}
+
+// Issue 16: timestamps used to be taken as they came (t = 1e298 s overflowed; one
+// INT64_MAX spoilt a fit; a 300 s step back was accepted silently).
+TEST(TimestampGuard, ImpossibleTimesAreGapsNotTimes) {
+  TimestampGuard g;
+  EXPECT_EQ(g.next(1'000'000).t_us, 1'000'000);
+  EXPECT_EQ(g.next(1'040'000).t_us, 1'040'000);
+  const auto bad = g.next(std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(bad.kind, TimestampGuard::Step::Kind::invalid);
+  EXPECT_EQ(bad.t_us, 1'080'000) << "the dropped frame's slot";
+  EXPECT_EQ(g.next(0, false).kind, TimestampGuard::Step::Kind::invalid);
+  EXPECT_EQ(g.next(1'120'000).kind, TimestampGuard::Step::Kind::ok);
+  EXPECT_EQ(g.next(std::numeric_limits<std::int64_t>::min()).kind, TimestampGuard::Step::Kind::invalid);
+}
+
+TEST(TimestampGuard, OneBadFrameIsDroppedAndTheTimelineGoesOn) {
+  TimestampGuard g;
+  for (std::int64_t i = 0; i < 10; ++i) ASSERT_EQ(g.next(i * 40'000).kind, TimestampGuard::Step::Kind::ok);
+  const auto spike = g.next(5'000'000'000);  // 5000 s ahead, one frame only
+  EXPECT_EQ(spike.kind, TimestampGuard::Step::Kind::jump);
+  EXPECT_NEAR(spike.jump_s, 5000.0 - 0.36, 1e-9);
+  const auto next = g.next(11 * 40'000);
+  EXPECT_EQ(next.kind, TimestampGuard::Step::Kind::ok);
+  EXPECT_EQ(next.t_us, 11 * 40'000) << "back on the old timeline, unshifted";
+}
+
+TEST(TimestampGuard, AClockThatStepsBackIsReanchoredWithoutAStep) {
+  TimestampGuard g;
+  for (std::int64_t i = 0; i < 10; ++i) (void)g.next(1'000'000'000 + i * 40'000);
+  const std::int64_t back = 300'000'000;
+  EXPECT_EQ(g.next(1'000'000'000 + 10 * 40'000 - back).kind, TimestampGuard::Step::Kind::jump);
+  const auto after = g.next(1'000'000'000 + 11 * 40'000 - back);
+  ASSERT_EQ(after.kind, TimestampGuard::Step::Kind::ok);
+  EXPECT_EQ(after.t_us, 1'000'000'000 + 11 * 40'000) << "the measurement's time runs on";
+  EXPECT_EQ(g.next(1'000'000'000 + 12 * 40'000 - back).t_us, 1'000'000'000 + 12 * 40'000);
+}
+
+TEST(TimestampGuard, TimeThatPassedIsKept) {
+  TimestampGuard g;
+  for (std::int64_t i = 0; i < 10; ++i) (void)g.next(i * 40'000);
+  // A forward step within a session: dropped, then confirmed by the next frame: real time.
+  EXPECT_EQ(g.next(60'000'000).kind, TimestampGuard::Step::Kind::jump);
+  EXPECT_EQ(g.next(60'040'000).t_us, 60'040'000);
+  // After a reopen (an unplugged camera), an hour's outage is simply a gap.
+  g.new_session();
+  const auto resumed = g.next(3'660'040'000);
+  EXPECT_EQ(resumed.kind, TimestampGuard::Step::Kind::ok);
+  EXPECT_EQ(resumed.t_us, 3'660'040'000);
+  // Small jitter back is taken as it is.
+  EXPECT_EQ(g.next(3'660'030'000).kind, TimestampGuard::Step::Kind::ok);
+}
+
+TEST(PixelFormat, AFormatFromAFileIsValidatedOnce) {
+  EXPECT_NO_THROW(validate_frame_format(packed_format(PixelFormat::grey, 640, 480), "t"));
+  FrameFormat empty = packed_format(PixelFormat::grey, 0, 0);
+  EXPECT_THROW(validate_frame_format(empty, "t"), InputError);
+  FrameFormat huge = packed_format(PixelFormat::grey, 640, 480);
+  huge.size_image = 4294967295U;
+  try {
+    validate_frame_format(huge, "recording x");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("recording x: a buffer size (size_image) of 4294967295"), std::string::npos)
+        << e.what();
+  }
+  FrameFormat short_rows = packed_format(PixelFormat::yuyv, 640, 480);
+  short_rows.bytes_per_line = 640;
+  EXPECT_THROW(validate_frame_format(short_rows, "t"), InputError);
+  EXPECT_THROW(validate_frame_format(packed_format(PixelFormat::mjpeg, 20000, 20000), "t"), InputError);
 }
 
 TEST(PayloadCheck, UncompressedNeedsEveryRow) {

@@ -238,5 +238,46 @@ TEST(Pnm, DamagedHeadersAndRastersAreRefusedNamingTheProblem) {
   EXPECT_EQ(max_difference(cv::imdecode(pgm, cv::IMREAD_UNCHANGED), test_frame()), 0.0);
 }
 
+// Issue 16: a header decided how much memory a decoder took (a PGM of 65535 x 65535
+// allocated 4 GiB before it found the raster missing). Now the size is checked first:
+// against the hard cap, and against the frame size where it is known.
+TEST(ImageLimits, SizesAreCheckedBeforeDecoding) {
+  cv::Mat grey;
+  cv::Mat scratch;
+  const auto refusal = [](const auto& decode) -> std::string {
+    try {
+      decode();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string pgm = "P5\n65535 65535\n255\n\x01\x02";
+  const std::span<const std::uint8_t> pgm_bytes(reinterpret_cast<const std::uint8_t*>(pgm.data()), pgm.size());
+  EXPECT_NE(refusal([&] { decode_pnm_grey(pgm_bytes, grey, scratch); }).find("larger than gyrod reads"),
+            std::string::npos);
+  EXPECT_TRUE(scratch.empty()) << "memory was taken for it";
+  const std::string small = "P5\n100 100\n255\n\x01";
+  EXPECT_NE(refusal([&] {
+              decode_pnm_grey({reinterpret_cast<const std::uint8_t*>(small.data()), small.size()}, grey, scratch);
+            }).find("truncated"),
+            std::string::npos);
+  EXPECT_TRUE(scratch.empty()) << "memory was taken for a raster that is not there";
+
+  const cv::Mat frame = test_frame();  // 64 x 48
+  const ImageLimits other{32, 24};
+  EXPECT_NE(refusal([&] {
+              decode_png_grey(encoded(".png", frame), grey, scratch, other);
+            }).find("an image of 64x48 pixels where the frames are 32x24"),
+            std::string::npos);
+  JpegCodec jpeg;
+  EXPECT_NE(refusal([&] { jpeg.decode_grey(encoded(".jpg", frame), grey, other); }).find("64x48"), std::string::npos);
+  // The expected size passes, the cap does not come near a camera frame.
+  EXPECT_EQ(refusal([&] { decode_png_grey(encoded(".png", frame), grey, scratch, ImageLimits{64, 48}); }), "");
+  EXPECT_NO_THROW(check_image_size(8192, 2048, {}));
+  EXPECT_THROW(check_image_size(8193, 10, {}), InputError);
+  EXPECT_THROW(check_image_size(6000, 6000, {}), InputError);  // 36 megapixels
+}
+
 }  // namespace
 }  // namespace gyrod::codec

@@ -119,6 +119,44 @@ TEST(ConfigLoader, OutOfRangeNamesFileLineColumnKeyAndFix) {
   EXPECT_THAT(e, HasSubstr("pixels per scale increment"));
 }
 
+// Issue 16: --check-config accepted values gyrod then refused at start without file or
+// line; tracking_half_width_px 201..10000 was refused naming a key that does not exist.
+// The loader now applies the readout's own checks to the readout's own mapping.
+TEST(ConfigLoader, WhatTheReadoutRefusesIsRefusedHereWithItsPosition) {
+  EXPECT_THAT(error_of("[scale]\npx_per_incr = 1000.5\n"),
+              HasSubstr("test.toml:2:15: scale.px_per_incr: must be in [2, 1000]"));
+  EXPECT_THAT(error_of("[scale]\npx_per_incr = 4\n"),
+              HasSubstr("test.toml:2:15: scale.px_per_incr: too small for the readout's tick mask"));
+  EXPECT_THAT(error_of("[scale]\nzero_px = -1e5\n"),
+              HasSubstr("test.toml:2:11: scale.zero_px: must be a finite image column"));
+  EXPECT_THAT(error_of("[pointer]\nrows = [10, 4200]\n"),
+              HasSubstr("test.toml:2:8: pointer.rows: spans more than 4096 rows"));
+  EXPECT_THAT(error_of("[pointer]\nmin_contrast_dn = 255\n"),
+              HasSubstr("test.toml:2:19: pointer.min_contrast_dn: must be in (0, 255)"));
+  const std::string wide = error_of("[pointer]\ntracking_half_width_px = 201\n");
+  EXPECT_THAT(wide, HasSubstr("test.toml:2:26: pointer.tracking_half_width_px: must be in [2, 200] px"));
+  EXPECT_THAT(wide, ::testing::Not(HasSubstr("track_half_width_px must")));
+  // For a camera the rows must fit its configured height.
+  EXPECT_THAT(
+      error_of("[source]\nuri = \"v4l2:/dev/video0\"\n[camera]\nheight_px = 240\n[pointer]\nrows = [200, 300]\n"),
+      HasSubstr("test.toml:6:8: pointer.rows: must lie inside the image (y1 <= image height)"));
+  EXPECT_EQ(error_of("[source]\nuri = \"v4l2:/dev/video0\"\n[camera]\nheight_px = 480\n[pointer]\nrows = [200, 300]\n"),
+            "");
+  // One message per problem: the loader's own range check is not repeated.
+  const std::string negative = error_of("[scale]\npx_per_incr = -3\n");
+  EXPECT_EQ(negative.find("px_per_incr", negative.find("px_per_incr") + 12), std::string::npos) << negative;
+}
+
+TEST(ConfigLoader, NewSocketLimitsAndRanges) {
+  const Config c = parse_config("[socket]\nidle_timeout_s = 0\nmax_requests_per_s = 5\nmax_line_bytes = 65536\n", "t");
+  EXPECT_EQ(c.socket.idle_timeout_s, 0.0);
+  EXPECT_EQ(c.socket.max_requests_per_s, 5.0);
+  EXPECT_THAT(error_of("[socket]\nmax_line_bytes = 1048576\n"), HasSubstr("socket.max_line_bytes"));
+  EXPECT_THAT(error_of("[socket]\nmax_requests_per_s = 0\n"), HasSubstr("socket.max_requests_per_s"));
+  EXPECT_THAT(error_of("[sim]\nfps = 0.05\n"), HasSubstr("sim.fps"));
+  EXPECT_EQ(error_of("[sim]\nfps = 1000\n"), "");
+}
+
 TEST(ConfigLoader, WrongTypeNamesTheExpectedType) {
   EXPECT_THAT(error_of("[pointer]\npolarity = 1\n"), HasSubstr("test.toml:2:12: pointer.polarity = 1: is an integer; "
                                                                "expected one of \"dark\", \"bright\""));

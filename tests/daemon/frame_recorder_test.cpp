@@ -359,16 +359,49 @@ TEST(FrameRecorder, RefusedWhenTheDirectoryCannotBeCreated) {
   EXPECT_TRUE(loop.wait_for(Kind::recording_refused).has_value());
 }
 
+// Issue 16: a fast recording stopped with 9-35 MiB free, not the documented 64 MiB
+// (free space was looked at once a second). A disk that fills with what is written:
+// the recording stops with the threshold still free, whatever the frame rate.
+TEST(FrameRecorder, ARecordingStopsBeforeTheDiskHasLessThanTheThresholdFree) {
+  TempDir dir;
+  RecorderSettings s = settings_in(dir.path());
+  constexpr std::uint64_t kCapacity = std::uint64_t{24} << 20;
+  s.min_free_bytes = std::uint64_t{16} << 20;
+  const std::string recordings = dir / "recordings";
+  s.free_bytes = [&](const std::string&) -> std::optional<std::uint64_t> {
+    std::uint64_t used = 0;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(recordings, ec)) used += e.file_size(ec);
+    return used < kCapacity ? kCapacity - used : 0;
+  };
+  Loop loop(std::move(s));
+  const std::string path = loop.start("fill.gyrodrec");
+  // 1 MiB a frame, all within a second.
+  for (std::int64_t seq = 0; seq < 40 && !loop.saw(Kind::recording_ended); ++seq) {
+    CameraFrame f = CameraFrame::grey(seq, 1024, 1024);
+    loop.frame(f.raw);
+  }
+  const auto ended = loop.wait_for(Kind::recording_ended);
+  ASSERT_TRUE(ended.has_value());
+  EXPECT_EQ(ended->end, RecordingEnd::error);
+  EXPECT_NE(ended->message.find("nearly full"), std::string::npos) << ended->message;
+  EXPECT_LE(file_bytes(path), kCapacity - (std::uint64_t{16} << 20)) << "wrote into the space kept free";
+  EXPECT_GE(ended->frames, 6) << "stopped far too early";
+}
+
 TEST(FrameRecorder, AnExistingFileIsNeverReplaced) {
   TempDir dir;
   std::filesystem::create_directories(dir / "recordings");
+  std::filesystem::permissions(dir / "recordings", std::filesystem::perms::owner_all |
+                                                       std::filesystem::perms::group_read |
+                                                       std::filesystem::perms::group_exec);  // 0750, as gyrod makes it
   { std::ofstream(dir / "recordings/kept.gyrodrec") << "precious\n"; }
   Loop loop(settings_in(dir.path()));
   std::string why;
   ASSERT_TRUE(loop.recorder.start_recording("kept", {}, 1, "", why)) << why;
   const auto refused = loop.wait_for(Kind::recording_refused);
   ASSERT_TRUE(refused.has_value());
-  EXPECT_FALSE(refused->message.empty());
+  EXPECT_NE(refused->message.find("already exists"), std::string::npos) << refused->message;
   std::ifstream in(dir / "recordings/kept.gyrodrec");
   std::string content;
   std::getline(in, content);
