@@ -5,7 +5,6 @@
 #include <cstring>
 
 #include <poll.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include "capture/thread_name.hpp"
@@ -130,11 +129,13 @@ void Journal::run() {
 
 bool Journal::write(Entry& entry) {
   if (entry.file.backlog_bytes() == 0) return true;
+  const bool existed = entry.file.created();
   const int error = entry.file.flush();
   if (error != 0) {
     suspend(entry.id, error);
     return false;
   }
+  if (!existed) sync_directory(directory_fd_.get());  // created late: its entry must be durable too
   unsynced_ = true;
   return true;
 }
@@ -268,8 +269,6 @@ void Journal::handle(const JournalOpen& e) {
     update_failing();
     return;
   }
-  // Held while the measurement runs: a recovery (another gyrod start) leaves it alone.
-  if (::flock(file->fd(), LOCK_EX | LOCK_NB) != 0) log::warning("journal: cannot lock %s", path.c_str());
   current_.emplace(Entry{e.info.id, std::move(*file), false});
   JsonWriter& w = current_->file.backlog();
   w.begin_object();
@@ -281,6 +280,7 @@ void Journal::handle(const JournalOpen& e) {
   w.end_line();
   write_out(false);
   if (current_->file.backlog_bytes() == 0 && current_->file.sync() == 0) sync_directory(directory_fd_.get());
+  if (!current_->file.created()) suspend(current_->id, ENOSPC);  // created when the disk takes it
   update_failing();
 }
 

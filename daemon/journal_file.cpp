@@ -3,6 +3,7 @@
 #include <cerrno>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,9 +13,24 @@ JournalFile::JournalFile(capture::UniqueFd fd, std::uint64_t committed, const Jo
     : fd_(std::move(fd)), committed_(committed), backlog_(1 << 16), io_(&io) {}
 
 std::optional<JournalFile> JournalFile::create(int directory, const std::string& name, const JournalFileSystem& io) {
-  capture::UniqueFd fd(::openat(directory, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0640));
-  if (!fd) return std::nullopt;
-  return JournalFile(std::move(fd), 0, io);
+  JournalFile file(capture::UniqueFd(), 0, io);
+  file.directory_ = directory;
+  file.name_ = name;
+  const int error = file.create_now();
+  if (error != 0 && error != ENOSPC && error != EDQUOT) {
+    errno = error;
+    return std::nullopt;
+  }
+  return file;
+}
+
+int JournalFile::create_now() {
+  capture::UniqueFd fd(io_->create(directory_, name_.c_str()));
+  if (!fd) return errno;
+  // Held while the measurement runs: a recovery (another gyrod start) leaves it alone.
+  (void)::flock(fd.get(), LOCK_EX | LOCK_NB);
+  fd_ = std::move(fd);
+  return 0;
 }
 
 std::optional<JournalFile> JournalFile::open_existing(int directory, const std::string& name,
@@ -31,6 +47,9 @@ std::optional<JournalFile> JournalFile::open_existing(int directory, const std::
 }
 
 int JournalFile::flush() {
+  if (!fd_) {
+    if (const int error = create_now(); error != 0) return error;
+  }
   const std::string_view data = backlog_.view();
   std::size_t written = 0;
   while (written < data.size()) {
@@ -52,6 +71,7 @@ int JournalFile::flush() {
 }
 
 int JournalFile::sync() {
+  if (!fd_) return 0;  // nothing written yet
   return io_->fdatasync(fd_.get()) == 0 ? 0 : errno;
 }
 

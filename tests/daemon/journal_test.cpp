@@ -9,6 +9,7 @@
 #include <thread>
 
 #include <gmock/gmock.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <signal.h>
@@ -360,6 +361,44 @@ TEST(Journal, AFullDiskNeverTearsALineAndLosesNothing) {
   ASSERT_EQ(scan.results.size(), 1u);
   EXPECT_EQ(scan.results[0].end, EndReason::stopped);
   EXPECT_TRUE(scan.recovered.empty());
+}
+
+// The disk is full already when a measurement starts: its file cannot even be
+// created. It is created, header first, as soon as the disk takes it.
+TEST(Journal, AFileTheFullDiskCouldNotCreateIsCreatedLater) {
+  TempDir dir;
+  DaemonStats stats;
+  FillingDisk disk;
+  JournalFileSystem io = disk.io();
+  io.create = [&disk](int directory, const char* name) {
+    if (disk.room.load() <= 0) {
+      errno = ENOSPC;
+      return -1;
+    }
+    return ::openat(directory, name, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0640);
+  };
+  const auto i = info("20250301-101502-gyro");
+  const std::string path = dir / "journal/20250301-101502-gyro.ndjson";
+  disk.room = 0;
+  {
+    Journal journal(dir.path(), 20ms, stats, 4096, io);
+    journal.open(i);
+    for (int k = 0; k < 100; ++k) journal.sample(sample(i, k));
+    for (int k = 0; k < 200 && !stats.journal_failed.load(); ++k) std::this_thread::sleep_for(10ms);
+    EXPECT_TRUE(stats.journal_failed.load());
+    EXPECT_FALSE(fs::exists(path));
+    disk.room = std::numeric_limits<std::int64_t>::max();
+    for (int k = 0; k < 300 && stats.journal_failed.load(); ++k) std::this_thread::sleep_for(10ms);
+    EXPECT_FALSE(stats.journal_failed.load());
+    SummaryRecord summary;
+    summary.info = i;
+    summary.end = EndReason::stopped;
+    journal.close(summary);
+  }
+  const auto c = read_journal_file(path, true);
+  ASSERT_TRUE(c.info) << "no header";
+  EXPECT_EQ(c.sample_list.size(), 100u);
+  EXPECT_TRUE(c.summary);
 }
 
 // A gyrod that stops while the disk is still full: the file ends with a complete
