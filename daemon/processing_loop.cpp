@@ -1,5 +1,7 @@
 #include "daemon/processing_loop.hpp"
 
+#include <algorithm>
+
 #include <sys/stat.h>
 
 #include "daemon/json_writer.hpp"
@@ -23,19 +25,12 @@ ProcessingLoop::ProcessingLoop(const config::Config& config, Pipeline& pipeline,
       commands_(commands),
       stats_(stats),
       heartbeat_(heartbeat),
+      ids_([journal](const MeasurementId& id) {
+        // A file of that name (an earlier run's measurement) takes the id.
+        struct stat st {};
+        return journal != nullptr && ::lstat(journal->path_of(id).c_str(), &st) == 0;
+      }),
       recorder_(recorder) {}
-
-MeasurementId ProcessingLoop::new_id(MeasurementKind kind) const {
-  const std::string base = utc_compact(std::chrono::system_clock::now()) + "-" + config::to_string(kind);
-  for (int n = 1;; ++n) {
-    const std::string text = n == 1 ? base : base + "-" + std::to_string(n);
-    const MeasurementId id(text);
-    if (id == last_id_) continue;
-    struct stat st {};
-    if (journal_ != nullptr && ::stat(journal_->path_of(id).c_str(), &st) == 0) continue;
-    return id;
-  }
-}
 
 void ProcessingLoop::reply_error(ClientId client, const std::string& tag, const std::string& message) {
   JsonWriter w(512);
@@ -51,11 +46,12 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
     return false;
   }
   Running r;
-  r.info.id = new_id(kind);
+  r.info.id = ids_.next(kind, std::chrono::system_clock::now());
   r.info.kind = kind;
   r.info.started_utc = utc_iso8601(std::chrono::system_clock::now());
   r.info.metadata = metadata;
-  last_id_ = r.info.id;
+  // Frames lost from here on count, whether or not a good frame follows them.
+  if (const auto lost = pipeline_.source_frames_lost()) r.lost_at_start = *lost;
   MeasurementSetup setup{r.info, config_.fit.of(kind), config_.fit.target_sigma_incr, config_.fit.robust};
   pipeline_.begin_measurement(setup);
   if (journal_ != nullptr) journal_->open(r.info);
@@ -82,6 +78,9 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   s.t_s = r.last_t_s;
   s.frames = r.frames;
   s.frames_lost = r.lost;
+  if (const auto lost = pipeline_.source_frames_lost(); lost && r.lost_at_start >= 0) {
+    s.frames_lost = std::max(s.frames_lost, *lost - r.lost_at_start);  // e.g. corrupt frames at the end
+  }
   s.end = reason;
   s.fit = pipeline_.end_measurement();
   if (journal_ != nullptr) {
@@ -142,7 +141,7 @@ void ProcessingLoop::on_frame(PipelineFrame& frame) {
     Running& r = *running_;
     if (r.lost_at_start < 0) r.lost_at_start = frame.source_frames_lost;
     ++r.frames;
-    r.lost = frame.source_frames_lost - r.lost_at_start;
+    r.lost = std::max(r.lost, frame.source_frames_lost - r.lost_at_start);
     r.last_t_s = record.t_s;
     record.measurement = r.info.id;
     record.frames_lost = r.lost;

@@ -8,6 +8,7 @@
 // in cv::Range.
 
 #include <cstdint>
+#include <functional>
 #include <string_view>
 
 namespace gyrod::core::readout {
@@ -106,5 +107,9 @@ struct ReadoutConfig {
 
 /// Throws InputError naming the first bad field by its TOML key and what is expected.
 void validate(const ReadoutConfig& config);
+/// The same checks, every bad field reported (key, what is expected) instead of thrown:
+/// the config loader places each at its line in the file (one validation for both).
+void check(const ReadoutConfig& config,
+           const std::function<void(std::string_view key, std::string_view expected)>& report);
 
 }  // namespace gyrod::core::readout

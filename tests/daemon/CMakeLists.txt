@@ -1,6 +1,6 @@
 # Tests of gyrod_daemon (issue 7).
 gyrod_add_gtest(daemon_unit_test
-  SOURCES json_writer_test.cpp record_serializer_test.cpp request_test.cpp measurement_set_test.cpp
+  SOURCES json_writer_test.cpp record_serializer_test.cpp request_test.cpp measurement_set_test.cpp measurement_ids_test.cpp
           output_buffer_test.cpp led_test.cpp watchdog_gate_test.cpp
   LIBS gyrod_daemon)
 
@@ -79,6 +79,16 @@ gyrod_add_gtest(daemon_pipeline_allocation_test
   SOURCES measurement_pipeline_allocation_test.cpp
   LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
   LABELS threads)
+
+# Issue 16: gyrod attacked as a hostile local client would, and fed damaged inputs.
+gyrod_add_gtest(daemon_hardening_test
+  SOURCES hardening_daemon_test.cpp hardening_inputs_test.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support
+  LABELS threads)
+add_dependencies(daemon_hardening_test gyrod gyrod_with_test_fake_pipeline)
+target_compile_definitions(daemon_hardening_test PRIVATE
+  GYROD_BIN="$<TARGET_FILE:gyrod>"
+  GYROD_TEST_FAKE_BIN="$<TARGET_FILE:gyrod_with_test_fake_pipeline>")
 
 gyrod_add_gtest(daemon_pipeline_settings_test
   SOURCES pipeline_settings_test.cpp
