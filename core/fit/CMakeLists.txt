@@ -16,4 +16,6 @@ target_sources(gyrod_core PRIVATE
   incremental_fitter.cpp
   synthetic_series.cpp
   cramer_rao.cpp
+  readings_fit.cpp        # w1K and the tracking mean from the circle readings (issue 12)
+  synthetic_readings.cpp  # simulated circle readings of a tracking run
 )
