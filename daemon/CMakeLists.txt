@@ -14,6 +14,8 @@ add_library(gyrod_daemon STATIC
   led_pattern.cpp
   led_status.cpp
   log.cpp
+  measurement_annotation.cpp
+  measurement_context.cpp
   measurement_pipeline.cpp
   measurement_set.cpp
   output_buffer.cpp

@@ -30,7 +30,7 @@ struct MeasurementEnded {
   ClientId requester = 0;
   std::string tag;
 };
-/// Metadata of a result or of the running measurement changed (ANNOTATE).
+/// Metadata of a result or of the running measurement changed (ANNOTATE, READING).
 struct MeasurementAnnotated {
   MeasurementId id;
   MeasurementMetadata metadata;  ///< the fields to merge into the result's metadata
@@ -48,7 +48,7 @@ using PublishEvent = std::variant<FrameEvent, MeasurementStarted, MeasurementEnd
 struct Command {
   ClientId client = 0;
   std::string tag;
-  std::variant<StartRequest, StopRequest, AnnotateRequest, RecordRequest, SnapshotRequest> body;
+  std::variant<StartRequest, StopRequest, AnnotateRequest, RecordRequest, SnapshotRequest, ReadingRequest> body;
 };
 
 }  // namespace gyrod::daemon

@@ -27,7 +27,7 @@ void write_metadata_line(JsonWriter& w, const MeasurementId& id, const Measureme
   w.begin_object();
   w.field("class", "META");
   w.field("id", id.view());
-  write_metadata_members(w, metadata);
+  write_metadata_members(w, metadata, true);
   w.end_object();
   w.end_line();
 }
@@ -156,7 +156,7 @@ void Journal::handle(const JournalOpen& e) {
   pending_.field("class", "JOURNAL");
   pending_.field("format", journal::kFormatVersion);
   pending_.field("release", kRelease);
-  write_info_members(pending_, e.info);
+  write_info_members(pending_, e.info, true);
   pending_.end_object();
   pending_.end_line();
   write_out();

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "daemon/journal_format.hpp"
+#include "daemon/measurement_annotation.hpp"
 #include "daemon/record_reader.hpp"
 
 namespace gyrod::daemon {
@@ -30,6 +31,7 @@ bool apply(JournalContents& c, const json& j, bool with_samples) {
     // The first line must be the header.
     if (cls != "JOURNAL" || j.value("format", 0) != journal::kFormatVersion) return false;
     c.info = info_from_json(j);
+    c.info->readings_fit = readings_fit_of(*c.info);
     return true;
   }
   if (cls == "SAMPLE") {
@@ -42,7 +44,7 @@ bool apply(JournalContents& c, const json& j, bool with_samples) {
   } else if (cls == "FIT") {
     c.last_fit = fit_fields_from_json(j);
   } else if (cls == "META") {
-    c.info->metadata.merge(metadata_from_json(j));
+    annotate(*c.info, metadata_from_json(j));
   } else if (cls == "RECOVERED") {
     c.recovered = true;
   } else if (cls == "SUMMARY") {
@@ -78,7 +80,10 @@ JournalContents read_journal_file(const std::string& path, bool with_samples) {
     c.valid_bytes = begin;
   }
   // META lines may follow the summary (a result annotated later): they count.
-  if (c.summary) c.summary->info.metadata = c.info->metadata;
+  if (c.summary) {
+    c.summary->info.metadata = c.info->metadata;
+    c.summary->info.readings_fit = c.info->readings_fit;
+  }
   return c;
 }
 

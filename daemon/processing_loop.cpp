@@ -4,6 +4,8 @@
 
 #include "daemon/json_writer.hpp"
 #include "daemon/log.hpp"
+#include "daemon/measurement_annotation.hpp"
+#include "daemon/measurement_context.hpp"
 #include "daemon/record_serializer.hpp"
 #include "daemon/utc_time.hpp"
 
@@ -54,7 +56,8 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
   r.info.id = new_id(kind);
   r.info.kind = kind;
   r.info.started_utc = utc_iso8601(std::chrono::system_clock::now());
-  r.info.metadata = metadata;
+  r.info.context = measurement_context(config_, pipeline_.capture_metadata());
+  annotate(r.info, stamped(metadata));
   last_id_ = r.info.id;
   MeasurementSetup setup{r.info, config_.fit.of(kind), config_.fit.target_sigma_incr, config_.fit.robust};
   pipeline_.begin_measurement(setup);
@@ -75,7 +78,8 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   }
   Running r = std::move(*running_);
   running_.reset();
-  r.info.metadata.merge(extra);
+  const MeasurementMetadata stamped_extra = stamped(extra);
+  annotate(r.info, stamped_extra);
   SummaryRecord s;
   s.info = r.info;
   s.ended_utc = utc_iso8601(std::chrono::system_clock::now());
@@ -85,7 +89,7 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   s.end = reason;
   s.fit = pipeline_.end_measurement();
   if (journal_ != nullptr) {
-    if (extra != MeasurementMetadata{}) journal_->meta(r.info.id, extra);
+    if (!stamped_extra.empty()) journal_->meta(r.info.id, stamped_extra);
     journal_->close(s);
   }
   log::info("measurement %.*s ended (%s): %lld frames, %lld lost, state %s", static_cast<int>(r.info.id.view().size()),
@@ -113,10 +117,9 @@ void ProcessingLoop::handle_commands() {
           } else if constexpr (std::is_same_v<T, StopRequest>) {
             end(EndReason::stopped, body.metadata, command.client, command.tag);
           } else if constexpr (std::is_same_v<T, AnnotateRequest>) {
-            const MeasurementId id(body.id);
-            if (running_ && running_->info.id == id) running_->info.metadata.merge(body.metadata);
-            if (journal_ != nullptr) journal_->meta(id, body.metadata);
-            publisher_.annotated(MeasurementAnnotated{id, body.metadata, command.client, command.tag});
+            apply_annotation(MeasurementId(body.id), stamped(body.metadata), "ANNOTATE", command.client, command.tag);
+          } else if constexpr (std::is_same_v<T, ReadingRequest>) {
+            handle_reading(body, command.client, command.tag);
           } else if constexpr (std::is_same_v<T, RecordRequest>) {
             handle_record(body, command.client, command.tag);
           } else if constexpr (std::is_same_v<T, SnapshotRequest>) {
@@ -127,6 +130,47 @@ void ProcessingLoop::handle_commands() {
   }
   // A recording stopped by a command stops before the next frame, with its measurement.
   service_recorder();
+}
+
+MeasurementMetadata ProcessingLoop::stamped(MeasurementMetadata metadata) const {
+  const std::string now = utc_iso8601(std::chrono::system_clock::now());
+  for (Note& n : metadata.notes) {
+    if (n.utc.empty()) n.utc = now;
+  }
+  return metadata;
+}
+
+void ProcessingLoop::apply_annotation(const MeasurementId& id, const MeasurementMetadata& delta, const char* cls,
+                                      ClientId client, const std::string& tag) {
+  if (running_ && running_->info.id == id) {
+    if (const std::string problem = annotation_problem(running_->info, delta); !problem.empty()) {
+      reply_error(client, tag, std::string(cls) + ": " + problem);
+      return;
+    }
+    annotate(running_->info, delta);
+  }
+  if (journal_ != nullptr) journal_->meta(id, delta);
+  publisher_.annotated(MeasurementAnnotated{id, delta, client, tag});
+}
+
+void ProcessingLoop::handle_reading(const ReadingRequest& request, ClientId client, const std::string& tag) {
+  MeasurementMetadata delta;
+  delta.readings = request.readings;
+  if (request.readings.empty()) {
+    std::optional<double> t_s = request.t_s;
+    if (!t_s && running_) {
+      // gyrod's clock on the measurement's axis: the latest frame's t plus the time since it came.
+      const double since_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - running_->last_frame_at).count();
+      t_s = running_->last_t_s.value_or(0.0) + (running_->last_t_s ? since_s : 0.0);
+    }
+    if (!t_s) {
+      reply_error(client, tag, "READING: the measurement has ended: give the reading's \"t\"");
+      return;
+    }
+    delta.readings.push_back(CircleReading{*t_s, request.hz_gon});
+  }
+  apply_annotation(MeasurementId(request.id.value_or("")), delta, "READING", client, tag);
 }
 
 void ProcessingLoop::on_frame(PipelineFrame& frame) {
@@ -144,6 +188,7 @@ void ProcessingLoop::on_frame(PipelineFrame& frame) {
     ++r.frames;
     r.lost = frame.source_frames_lost - r.lost_at_start;
     r.last_t_s = record.t_s;
+    r.last_frame_at = std::chrono::steady_clock::now();
     record.measurement = r.info.id;
     record.frames_lost = r.lost;
     stats_.fit_state.store(record.fit.state, std::memory_order_relaxed);

@@ -1,11 +1,12 @@
 #pragma once
 // The processing thread's loop: takes frames from the pipeline, runs the measurement
-// lifecycle (autostart, START/STOP/ANNOTATE from clients, end of stream, shutdown)
+// lifecycle (autostart, START/STOP/ANNOTATE/READING from clients, end of stream, shutdown)
 // and hands every record to the publisher and the journal. It never waits for a
 // client or the disk: the publisher and the journal take records without blocking
 // (except the --stdout stream, whose reader sets the pace by design).
 
 #include <atomic>
+#include <chrono>
 #include <optional>
 #include <string>
 
@@ -44,6 +45,12 @@ class ProcessingLoop {
   bool begin(MeasurementKind kind, const MeasurementMetadata& metadata, ClientId requester, const std::string& tag);
   void end(EndReason reason, const MeasurementMetadata& extra, ClientId requester, const std::string& tag);
   void reply_error(ClientId client, const std::string& tag, const std::string& message);
+  /// Notes without a time get gyrod's clock now.
+  [[nodiscard]] MeasurementMetadata stamped(MeasurementMetadata metadata) const;
+  /// ANNOTATE and READING: the running measurement's info, the journal, the clients.
+  void apply_annotation(const MeasurementId& id, const MeasurementMetadata& delta, const char* cls, ClientId client,
+                        const std::string& tag);
+  void handle_reading(const ReadingRequest& request, ClientId client, const std::string& tag);
   [[nodiscard]] MeasurementId new_id(MeasurementKind kind) const;
   // RECORD and SNAPSHOT (daemon/frame_recorder.hpp).
   void handle_record(const RecordRequest& request, ClientId client, const std::string& tag);
@@ -70,6 +77,7 @@ class ProcessingLoop {
     std::int64_t lost_at_start = -1;  ///< source_frames_lost at the first frame
     std::int64_t lost = 0;
     std::optional<double> last_t_s;
+    std::chrono::steady_clock::time_point last_frame_at;  ///< when the latest frame was processed
   };
   std::optional<Running> running_;
   std::int64_t source_frames_lost_ = 0;

@@ -67,9 +67,52 @@ MeasurementMetadata metadata_from_json(const json& j) {
   MeasurementMetadata m;
   m.alpha_s_gon = reading(j, "alpha_s", "alpha_s_sigma");
   m.z_gon = reading(j, "z", "z_sigma");
-  m.w1k_rad_s = reading(j, "w1k", "w1k_sigma");
-  if (j.contains("note")) m.note = text(j, "note");
+  // A w1k the readings fit gave is derived, not entered: it is fitted again from the readings.
+  if (text(j, "w1k_source") != "readings") m.w1k_rad_s = reading(j, "w1k", "w1k_sigma");
+  if (j.contains("notes")) {
+    const json& notes = j.at("notes");
+    if (!notes.is_array()) throw InputError("record field \"notes\" must be an array");
+    for (std::size_t i = 0; i < notes.size(); ++i) {  // by index: json's iterators trip GCC's -Wnull-dereference
+      const json& n = notes.at(i);
+      if (!n.is_object()) throw InputError("record field \"notes\" must hold objects {\"utc\", \"text\"}");
+      m.notes.push_back(Note{text(n, "utc"), text(n, "text")});
+    }
+  } else if (j.contains("note")) {
+    m.notes.push_back(Note{"", text(j, "note")});  // a record from before notes had times
+  }
+  if (j.contains("circle_readings")) {
+    const json& readings = j.at("circle_readings");
+    if (!readings.is_array()) throw InputError("record field \"circle_readings\" must be an array");
+    for (std::size_t i = 0; i < readings.size(); ++i) {
+      const json& r = readings.at(i);
+      if (!r.is_array() || r.size() != 2 || !r.at(0).is_number() || !r.at(1).is_number()) {
+        throw InputError("record field \"circle_readings\" must hold [t_s, hz_gon] pairs");
+      }
+      m.readings.push_back(CircleReading{r.at(0).get<double>(), r.at(1).get<double>()});
+    }
+  }
   return m;
+}
+
+MeasurementContext context_from_json(const json& j) {
+  MeasurementContext c;
+  c.latitude_deg = number(j, "latitude_deg");
+  c.reading_sigma_gon = number(j, "reading_sigma_gon");
+  if (j.contains("scale")) {
+    const json& scale = j.at("scale");
+    if (!scale.is_object()) throw InputError("record field \"scale\" must be an object");
+    ScaleSettings s;
+    s.zero_px = number(scale, "zero_px").value_or(0.0);
+    s.px_per_incr = number(scale, "px_per_incr").value_or(0.0);
+    s.sign = static_cast<int>(integer(scale, "sign"));
+    s.compensate_camera_shift = scale.contains("compensate_camera_shift") &&
+                                scale.at("compensate_camera_shift").is_boolean() &&
+                                scale.at("compensate_camera_shift").get<bool>();
+    c.scale = s;
+  }
+  c.source = text(j, "source");
+  c.camera = text(j, "camera");
+  return c;
 }
 
 MeasurementInfo info_from_json(const json& j) {
@@ -81,6 +124,7 @@ MeasurementInfo info_from_json(const json& j) {
   info.kind = *k;
   info.started_utc = text(j, "started");
   info.metadata = metadata_from_json(j);
+  info.context = context_from_json(j);
   return info;
 }
 

@@ -12,7 +12,11 @@ namespace gyrod::daemon {
 [[nodiscard]] FitFields fit_fields_from_json(const nlohmann::json& j);
 [[nodiscard]] MeasurementInfo info_from_json(const nlohmann::json& j);
 [[nodiscard]] SummaryRecord summary_from_json(const nlohmann::json& j);
-/// Metadata only (alpha_s, z, w1k with their sigmas, note).
+/// Metadata only (alpha_s, z, w1k with their sigmas, notes, circle_readings).
 [[nodiscard]] MeasurementMetadata metadata_from_json(const nlohmann::json& j);
+/// Where and how it was measured (latitude_deg, reading_sigma_gon, scale, source, camera).
+[[nodiscard]] MeasurementContext context_from_json(const nlohmann::json& j);
+/// The readings fit of a record is not read back: it is derived from the circle readings
+/// (daemon/measurement_annotation.hpp).
 
 }  // namespace gyrod::daemon

@@ -48,22 +48,71 @@ void write_frame(JsonWriter& w, const FrameRecord& frame) {
   w.end_line();
 }
 
-void write_info_members(JsonWriter& w, const MeasurementInfo& info) {
+void write_info_members(JsonWriter& w, const MeasurementInfo& info, bool with_readings) {
   w.field("id", info.id.view());
   w.field("kind", config::to_string(info.kind));
   w.field("started", info.started_utc);
-  write_metadata_members(w, info.metadata);
+  write_metadata_members(w, info.metadata, with_readings);
+  write_context_members(w, info.context);
+  if (info.readings_fit) write_readings_fit_members(w, *info.readings_fit, !info.metadata.w1k_rad_s);
 }
 
-void write_metadata_members(JsonWriter& w, const MeasurementMetadata& m) {
+void write_metadata_members(JsonWriter& w, const MeasurementMetadata& m, bool with_readings) {
   write_reading(w, "alpha_s", "alpha_s_sigma", m.alpha_s_gon);
   write_reading(w, "z", "z_sigma", m.z_gon);
   write_reading(w, "w1k", "w1k_sigma", m.w1k_rad_s);
-  if (m.note) w.field("note", *m.note);
+  if (!m.notes.empty()) {
+    w.field("note", m.note_text());
+    w.key("notes").begin_array();
+    for (const Note& n : m.notes) {
+      w.begin_object();
+      if (!n.utc.empty()) w.field("utc", n.utc);
+      w.field("text", n.text);
+      w.end_object();
+    }
+    w.end_array();
+  }
+  if (with_readings && !m.readings.empty()) {
+    w.key("circle_readings").begin_array();
+    for (const CircleReading& r : m.readings) w.begin_array().value(r.t_s).value(r.hz_gon).end_array();
+    w.end_array();
+  }
+}
+
+void write_context_members(JsonWriter& w, const MeasurementContext& c) {
+  w.field("latitude_deg", c.latitude_deg);
+  w.field("reading_sigma_gon", c.reading_sigma_gon);
+  if (c.scale) {
+    w.key("scale").begin_object();
+    w.field("zero_px", c.scale->zero_px);
+    w.field("px_per_incr", c.scale->px_per_incr);
+    w.field("sign", c.scale->sign);
+    w.field("compensate_camera_shift", c.scale->compensate_camera_shift);
+    w.end_object();
+  }
+  if (!c.source.empty()) w.field("source", c.source);
+  if (!c.camera.empty()) w.field("camera", c.camera);
+}
+
+void write_readings_fit_members(JsonWriter& w, const ReadingsFitFields& f, bool with_w1k) {
+  w.field("readings", f.readings);
+  w.field("readings_used", f.used);
+  w.field("readings_rejected", f.rejected);
+  if (!f.reason.empty()) w.field("readings_reason", f.reason);
+  if (with_w1k && f.w1k_rad_s) {
+    w.field("w1k", f.w1k_rad_s);
+    w.field("w1k_sigma", f.w1k_sigma_rad_s);
+    w.field("w1k_source", "readings");
+  }
+  w.field("readings_mean", f.mean_gon);
+  w.field("readings_mean_sigma", f.mean_sigma_gon);
+  w.field("readings_amplitude", f.amplitude_gon);
+  w.field("readings_damping", f.damping_per_s);
+  w.field("readings_residual_rms", f.residual_rms_gon);
 }
 
 void write_summary_members(JsonWriter& w, const SummaryRecord& summary) {
-  write_info_members(w, summary.info);
+  write_info_members(w, summary.info, false);
   w.field("ended", summary.ended_utc);
   w.field("end", to_string(summary.end));
   w.field("t", summary.t_s);
@@ -86,7 +135,7 @@ void write_measurement_event(JsonWriter& w, std::string_view event, const Measur
   w.field("class", "MEASUREMENT");
   if (!tag.empty()) w.field("tag", tag);
   w.field("event", event);
-  write_info_members(w, info);
+  write_info_members(w, info, false);
   w.end_object();
   w.end_line();
 }

@@ -28,8 +28,12 @@ void write_watch(JsonWriter& w, bool enable, std::int64_t decimate, std::string_
 
 // Members shared by several records, written into an object the caller has opened.
 void write_fit_members(JsonWriter& w, const FitFields& fit);
-void write_info_members(JsonWriter& w, const MeasurementInfo& info);
-void write_metadata_members(JsonWriter& w, const MeasurementMetadata& metadata);
+/// `with_readings`: the circle readings too (the journal; the socket's records carry only their fit).
+void write_info_members(JsonWriter& w, const MeasurementInfo& info, bool with_readings);
+void write_metadata_members(JsonWriter& w, const MeasurementMetadata& metadata, bool with_readings);
+void write_context_members(JsonWriter& w, const MeasurementContext& context);
+/// `with_w1k`: w1k and w1k_sigma from the fit (no w1k was entered), with w1k_source "readings".
+void write_readings_fit_members(JsonWriter& w, const ReadingsFitFields& fit, bool with_w1k);
 void write_summary_members(JsonWriter& w, const SummaryRecord& summary);
 
 }  // namespace gyrod::daemon

@@ -58,7 +58,14 @@ void MeasurementMetadata::merge(const MeasurementMetadata& other) {
   if (other.alpha_s_gon) alpha_s_gon = other.alpha_s_gon;
   if (other.z_gon) z_gon = other.z_gon;
   if (other.w1k_rad_s) w1k_rad_s = other.w1k_rad_s;
-  if (other.note) note = other.note;
+  notes.insert(notes.end(), other.notes.begin(), other.notes.end());
+  readings.insert(readings.end(), other.readings.begin(), other.readings.end());
+}
+
+std::string MeasurementMetadata::note_text() const {
+  std::string text;
+  for (const Note& n : notes) text += (text.empty() ? "" : "; ") + n.text;
+  return text;
 }
 
 }  // namespace gyrod::daemon

@@ -13,8 +13,10 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "config/config.hpp"
+#include "core/fit/readings_fit.hpp"
 
 namespace gyrod::daemon {
 
@@ -84,16 +86,72 @@ struct Reading {
   bool operator==(const Reading&) const = default;
 };
 
-/// What the surveyor tells gyrod about a measurement (START, STOP, ANNOTATE).
-struct MeasurementMetadata {
-  std::optional<Reading> alpha_s_gon;  ///< [alpha_s, alpha_s_sigma] direction of the scale zero, gon
-  std::optional<Reading> z_gon;        ///< [z, z_sigma] pointing to the target, gon
-  std::optional<Reading> w1k_rad_s;    ///< [w1k, w1k_sigma] tracking: slow frequency from the station readings
-  std::optional<std::string> note;     ///< [note] free text
+/// A note and when it was given (gyrod's clock).
+struct Note {
+  std::string utc;   ///< [utc] ISO 8601; empty until gyrod stamps it
+  std::string text;  ///< [text]
 
-  /// Fields set in `other` replace ours.
+  bool operator==(const Note&) const = default;
+};
+
+/// A total-station circle reading during tracking (READING): t on the measurement's axis.
+using CircleReading = core::fit::CircleReading;
+
+/// What the surveyor tells gyrod about a measurement (START, STOP, ANNOTATE, READING).
+struct MeasurementMetadata {
+  std::optional<Reading> alpha_s_gon;   ///< [alpha_s, alpha_s_sigma] direction of the scale zero, gon
+  std::optional<Reading> z_gon;         ///< [z, z_sigma] pointing to the target, gon
+  std::optional<Reading> w1k_rad_s;     ///< [w1k, w1k_sigma] tracking: slow frequency, entered
+  std::vector<Note> notes;              ///< [notes] appended, never replaced ([note]: their texts)
+  std::vector<CircleReading> readings;  ///< tracking: circle readings (journal: [circle_readings])
+
+  /// The readings alpha_s, z, w1k in `other` replace ours (a correction); notes and circle
+  /// readings are appended.
   void merge(const MeasurementMetadata& other);
+  [[nodiscard]] bool empty() const { return *this == MeasurementMetadata{}; }
+  /// The notes' texts, "; " between them ([note]).
+  [[nodiscard]] std::string note_text() const;
   bool operator==(const MeasurementMetadata&) const = default;
+};
+
+/// The px -> incr map a measurement was read with ([scale] of the config).
+struct ScaleSettings {
+  double zero_px = 0.0;                  ///< [zero_px]
+  double px_per_incr = 0.0;              ///< [px_per_incr]
+  int sign = 1;                          ///< [sign]
+  bool compensate_camera_shift = false;  ///< [compensate_camera_shift]
+
+  bool operator==(const ScaleSettings&) const = default;
+};
+
+/// Where and how a measurement was taken, stored with it when it starts, so that its
+/// export does not depend on the gyrod that answers later (docs/protocol.md).
+struct MeasurementContext {
+  std::optional<double> latitude_deg;       ///< [latitude_deg] site.latitude_deg
+  std::optional<double> reading_sigma_gon;  ///< [reading_sigma_gon] site.reading_sigma_gon
+  std::optional<ScaleSettings> scale;       ///< [scale] absent: a result from before gyrod stored it
+  std::string source;                       ///< [source] e.g. "v4l2:/dev/video0", "replay:/data/a.gyrodrec", "sim"
+  std::string camera;                       ///< [camera] the camera's identity (card, bus), if known
+
+  bool operator==(const MeasurementContext&) const = default;
+};
+
+/// The readings fit of a tracking measurement (core/fit/readings_fit.hpp), derived from
+/// its readings whenever they change.
+struct ReadingsFitFields {
+  std::int64_t readings = 0;               ///< [readings]
+  std::int64_t used = 0;                   ///< [readings_used]
+  std::int64_t rejected = 0;               ///< [readings_rejected] blunders left out
+  std::string reason;                      ///< [readings_reason] why w1k is not determined; empty: it is
+  std::optional<double> w1k_rad_s;         ///< [w1k] unless one was entered
+  std::optional<double> w1k_sigma_rad_s;   ///< [w1k_sigma]
+  std::optional<double> mean_gon;          ///< [readings_mean] N, the tracking mean
+  std::optional<double> mean_sigma_gon;    ///< [readings_mean_sigma]
+  std::optional<double> amplitude_gon;     ///< [readings_amplitude]
+  std::optional<double> damping_per_s;     ///< [readings_damping]
+  std::optional<double> residual_rms_gon;  ///< [readings_residual_rms]
+
+  bool operator==(const ReadingsFitFields&) const = default;
 };
 
 /// How a measurement ended.
@@ -107,6 +165,8 @@ struct MeasurementInfo {
   MeasurementKind kind = MeasurementKind::gyro;  ///< [kind]
   std::string started_utc;                       ///< [started] ISO 8601, UTC
   MeasurementMetadata metadata;
+  MeasurementContext context;
+  std::optional<ReadingsFitFields> readings_fit;  ///< with readings: their fit (daemon/measurement_annotation.hpp)
 
   bool operator==(const MeasurementInfo&) const = default;
 };

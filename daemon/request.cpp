@@ -73,7 +73,7 @@ MeasurementMetadata metadata(const json& j, std::string_view cls) {
       throw Bad{std::string(cls) + ": \"note\" must be a string of at most " + std::to_string(kMaxNoteBytes) +
                 " bytes"};
     }
-    m.note = note.get<std::string>();
+    m.notes.push_back(Note{"", note.get<std::string>()});  // gyrod stamps the time when it takes it
   }
   return m;
 }
@@ -153,6 +153,38 @@ RecordRequest record_request(const json& j) {
   return r;
 }
 
+// READING: {"hz": 307.1234} (now), with "t" (s on the measurement's axis), or an import
+// {"readings": [[t, hz], ...]}; "id" names a measurement other than the running one.
+ReadingRequest reading_request(const json& j) {
+  allow_only(j, "READING", {"id", "t", "hz", "readings"});
+  ReadingRequest r;
+  r.id = id_field(j, "READING", "id");
+  constexpr double kMaxT = 7 * 86400.0;
+  if (j.contains("readings")) {
+    if (j.contains("hz") || j.contains("t")) {
+      throw Bad{"READING: give either \"hz\" (and \"t\") or \"readings\" [[t, hz], ...], not both"};
+    }
+    const json& list = j.at("readings");
+    if (!list.is_array() || list.empty() || list.size() > 500) {
+      throw Bad{"READING: \"readings\" must be an array of 1 to 500 pairs [t_s, hz_gon]"};
+    }
+    for (const json& pair : list) {
+      const bool ok = pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number() &&
+                      std::isfinite(pair[0].get<double>()) && std::abs(pair[0].get<double>()) <= kMaxT &&
+                      std::isfinite(pair[1].get<double>()) && pair[1].get<double>() >= 0.0 &&
+                      pair[1].get<double>() < 400.0;
+      if (!ok) throw Bad{"READING: each reading is [t_s, hz_gon] with |t_s| <= 604800 and hz in [0, 400) gon"};
+      r.readings.push_back(CircleReading{pair[0].get<double>(), pair[1].get<double>()});
+    }
+    return r;
+  }
+  const auto hz = number(j, "READING", "hz", 0.0, 400.0, "gon");
+  if (!hz || *hz >= 400.0) throw Bad{"READING: \"hz\" (the circle reading, gon in [0, 400)) is required"};
+  r.hz_gon = *hz;
+  r.t_s = number(j, "READING", "t", -kMaxT, kMaxT, "s");
+  return r;
+}
+
 RequestBody body_of(const json& j, const std::string& cls) {
   if (cls == "VERSION") {
     allow_only(j, cls, {});
@@ -210,8 +242,23 @@ RequestBody body_of(const json& j, const std::string& cls) {
     return AnnotateRequest{*id, metadata(j, cls)};
   }
   if (cls == "EXPORT") {
-    allow_only(j, cls, {"tape_zero", "gyro1", "gyro2", "tracking", "azimuth"});
+    allow_only(j, cls, {"tape_zero", "gyro1", "gyro2", "tracking", "azimuth", "ids", "allow_mixed_scale"});
     ExportRequest e;
+    if (j.contains("ids")) {
+      const json& ids = j.at("ids");
+      if (!ids.is_array() || ids.size() > 64) throw Bad{"EXPORT: \"ids\" must be an array of at most 64 result ids"};
+      for (const json& id : ids) {
+        if (!id.is_string() || id.get_ref<const std::string&>().empty() ||
+            id.get_ref<const std::string&>().size() > MeasurementId::kCapacity) {
+          throw Bad{"EXPORT: \"ids\" must hold result ids (RESULTS lists them)"};
+        }
+        e.selection.ids.push_back(id.get<std::string>());
+      }
+    }
+    if (j.contains("allow_mixed_scale")) {
+      if (!j.at("allow_mixed_scale").is_boolean()) throw Bad{"EXPORT: \"allow_mixed_scale\" must be true or false"};
+      e.selection.allow_mixed_scale = j.at("allow_mixed_scale").get<bool>();
+    }
     e.selection.tape_zero = id_field(j, cls, "tape_zero");
     e.selection.gyro1 = id_field(j, cls, "gyro1");
     e.selection.gyro2 = id_field(j, cls, "gyro2");
@@ -219,13 +266,15 @@ RequestBody body_of(const json& j, const std::string& cls) {
     e.selection.azimuth = id_field(j, cls, "azimuth");
     return e;
   }
+  if (cls == "READING") return reading_request(j);
   if (cls == "RECORD") return record_request(j);
   if (cls == "SNAPSHOT") {
     allow_only(j, cls, {"file"});
     return SnapshotRequest{file_name(j, cls)};
   }
   throw Bad{"unknown class \"" + cls +
-            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS, EXPORT, RECORD and SNAPSHOT"};
+            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, READING, RESULTS, EXPORT, RECORD and "
+            "SNAPSHOT"};
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "daemon/measurement_set.hpp"
 #include "daemon/records.hpp"
@@ -42,6 +43,14 @@ struct AnnotateRequest {
 struct ExportRequest {
   ExportSelection selection;
 };
+/// Circle readings of a tracking measurement (docs/protocol.md, READING): one reading
+/// (`hz`, stamped by gyrod's clock unless `t` is given) or an import of many.
+struct ReadingRequest {
+  std::optional<std::string> id;  ///< empty: the running measurement
+  std::optional<double> t_s;      ///< the reading's time on the measurement's axis; empty: now
+  double hz_gon = 0.0;
+  std::vector<CircleReading> readings;  ///< an import ([[t, hz], ...]); then no hz, t
+};
 /// Starts (enable, the default) or stops a native recording of the processed frames,
 /// written by gyrod into STATE/recordings (docs/protocol.md, RECORD).
 struct RecordRequest {
@@ -58,7 +67,7 @@ struct SnapshotRequest {
 };
 
 using RequestBody = std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
-                                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest>;
+                                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, ReadingRequest>;
 
 struct Request {
   std::string tag;  ///< echoed in the direct reply, so a client can match replies to requests

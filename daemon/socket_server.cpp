@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "daemon/log.hpp"
+#include "daemon/measurement_annotation.hpp"
 #include "daemon/output_buffer.hpp"
 #include "daemon/record_serializer.hpp"
 
@@ -272,11 +273,14 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
         } else if constexpr (std::is_same_v<T, ExportRequest>) {
           reply_export(c, body, tag);
         } else if constexpr (std::is_same_v<T, AnnotateRequest>) {
-          const bool known = (running_ && running_->id.view() == body.id) ||
-                             std::any_of(results_.begin(), results_.end(),
-                                         [&body](const SummaryRecord& r) { return r.info.id.view() == body.id; });
-          if (!known) {
-            reply_error(c, "ANNOTATE: no measurement with id " + body.id + " (RESULTS lists them)", tag);
+          if (const std::string problem = annotation_check(body.id, body.metadata, "ANNOTATE"); !problem.empty()) {
+            reply_error(c, problem, tag);
+            return;
+          }
+          forward(c, Command{c.id, tag, std::move(body)});
+        } else if constexpr (std::is_same_v<T, ReadingRequest>) {
+          if (const std::string problem = reading_check(body); !problem.empty()) {
+            reply_error(c, problem, tag);
             return;
           }
           forward(c, Command{c.id, tag, std::move(body)});
@@ -285,6 +289,38 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
         }
       },
       request.body);
+}
+
+const MeasurementInfo* SocketServer::find_info(std::string_view id) const {
+  if (running_ && running_->id.view() == id) return &*running_;
+  for (const auto& r : results_) {
+    if (r.info.id.view() == id) return &r.info;
+  }
+  return nullptr;
+}
+
+std::string SocketServer::annotation_check(const std::string& id, const MeasurementMetadata& delta,
+                                           std::string_view cls) const {
+  const MeasurementInfo* info = find_info(id);
+  if (info == nullptr) return std::string(cls) + ": no measurement with id " + id + " (RESULTS lists them)";
+  const std::string problem = annotation_problem(*info, delta);
+  return problem.empty() ? problem : std::string(cls) + ": " + problem;
+}
+
+std::string SocketServer::reading_check(ReadingRequest& r) const {
+  if (!r.id) {
+    if (!running_) return "READING: no measurement is running; give the tracking result's \"id\"";
+    r.id = std::string(running_->id.view());
+  }
+  const bool running = running_ && running_->id.view() == *r.id;
+  if (!running && r.readings.empty() && !r.t_s) {
+    return "READING: " + *r.id + " has ended: give the reading's \"t\" (s since its start), or import them";
+  }
+  MeasurementMetadata delta;
+  delta.readings = r.readings;
+  if (r.readings.empty() && r.t_s) delta.readings.push_back(CircleReading{*r.t_s, r.hz_gon});
+  if (r.readings.empty() && !r.t_s) delta.readings.push_back(CircleReading{1e300, r.hz_gon});  // stamped later
+  return annotation_check(*r.id, delta, "READING");
 }
 
 void SocketServer::forward(Client& c, Command command) {
@@ -369,6 +405,7 @@ void SocketServer::reply_export(Client& c, const ExportRequest& r, const std::st
   scratch_.key("missing").begin_array();
   for (const auto& name : set.missing) scratch_.value(name);
   scratch_.end_array();
+  write_export_notes(scratch_, set);
   scratch_.end_object();
   scratch_.end_line();
   deliver(c, scratch_.view());
@@ -435,7 +472,7 @@ void SocketServer::handle(const MeasurementAnnotated& e) {
     if (r.info.id == e.id) info = &r.info;
   }
   if (info == nullptr) return;
-  info->metadata.merge(e.metadata);
+  annotate(*info, e.metadata);
   writer_.clear();
   write_measurement_event(writer_, "annotated", *info);
   scratch_.clear();

@@ -3,7 +3,7 @@
 // socket.max_clients). It takes PublishEvents from the processing thread through a
 // lock-free handoff and fans each record out to the clients that want it; it turns
 // client requests into replies (VERSION, WATCH, STATUS, RESULTS, EXPORT) or into
-// Commands for the processing thread (START, STOP, ANNOTATE).
+// Commands for the processing thread (START, STOP, ANNOTATE, READING, RECORD, SNAPSHOT).
 //
 // A client never holds anything up: sockets are non-blocking; every client has a
 // bounded output buffer; a record that does not fit is dropped for that client and
@@ -75,6 +75,13 @@ class SocketServer {
   void reply_results(Client& c, const ResultsRequest& r, const std::string& tag);
   void reply_export(Client& c, const ExportRequest& r, const std::string& tag);
   void forward(Client& c, Command command);
+  /// The running measurement's or a result's info, or nullptr.
+  [[nodiscard]] const MeasurementInfo* find_info(std::string_view id) const;
+  /// Why ANNOTATE (or READING) with `delta` cannot apply to `id`, or "".
+  [[nodiscard]] std::string annotation_check(const std::string& id, const MeasurementMetadata& delta,
+                                             std::string_view cls) const;
+  /// As annotation_check for a READING; fills in the running measurement's id when none is given.
+  [[nodiscard]] std::string reading_check(ReadingRequest& r) const;
   void reply_error(Client& c, std::string_view message, std::string_view tag);
 
   /// Queues a complete line for `c`, or drops it (counted) or marks `c` for disconnect.

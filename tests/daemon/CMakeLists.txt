@@ -1,6 +1,7 @@
 # Tests of gyrod_daemon (issue 7).
 gyrod_add_gtest(daemon_unit_test
   SOURCES json_writer_test.cpp record_serializer_test.cpp request_test.cpp measurement_set_test.cpp
+          reading_request_test.cpp measurement_annotation_test.cpp
           output_buffer_test.cpp led_test.cpp watchdog_gate_test.cpp
   LIBS gyrod_daemon)
 

@@ -83,12 +83,15 @@ TEST(Journal, WhatIsWrittenComesBack) {
   {
     Journal journal(dir.path(), 1s, stats);
     MeasurementMetadata note;
-    note.note = "checked";
+    note.notes = {{"2025-03-01T11:00:00Z", "checked"}};
     journal.meta(i.id, note);
   }
   const auto scan = scan_and_recover(dir / "journal");
   ASSERT_EQ(scan.results.size(), 1u);
-  EXPECT_EQ(scan.results[0].info.metadata.note, "checked");
+  // Appended to the notes the measurement had, never replacing them.
+  ASSERT_FALSE(scan.results[0].info.metadata.notes.empty());
+  EXPECT_EQ(scan.results[0].info.metadata.notes.back(), (Note{"2025-03-01T11:00:00Z", "checked"}));
+  EXPECT_EQ(scan.results[0].info.metadata.notes.size(), summary.info.metadata.notes.size() + 1);
   EXPECT_EQ(scan.results[0].info.metadata.z_gon, summary.info.metadata.z_gon);
   EXPECT_TRUE(scan.recovered.empty());
 }

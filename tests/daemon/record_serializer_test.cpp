@@ -87,7 +87,7 @@ TEST(SummaryRecord, RoundTripsThroughJson) {
   s.info.metadata.alpha_s_gon = Reading{307.2, 0.001};
   s.info.metadata.z_gon = Reading{12.5, std::nullopt};
   s.info.metadata.w1k_rad_s = Reading{0.01330603, 1.3e-7};
-  s.info.metadata.note = "line 3, \"north\" shaft";
+  s.info.metadata.notes = {{"2025-03-01T10:15:02Z", "line 3, \"north\" shaft"}, {"2025-03-01T10:30:02Z", "stopped"}};
   s.ended_utc = "2025-03-01T10:30:02Z";
   s.t_s = 900.0;
   s.frames = 22500;
@@ -127,7 +127,7 @@ TEST(Records, VersionStatusErrorWatchDropped) {
   s.source = "sim";
   s.source_state = "streaming";
   s.fps = 25.0;
-  s.measurement = MeasurementInfo{MeasurementId("m1"), MeasurementKind::gyro, "2025-03-01T10:15:02Z", {}};
+  s.measurement = MeasurementInfo{MeasurementId("m1"), MeasurementKind::gyro, "2025-03-01T10:15:02Z", {}, {}, {}};
   FrameRecord latest;
   latest.seq = 9;
   latest.t_s = 0.36;

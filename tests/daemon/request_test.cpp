@@ -42,7 +42,9 @@ TEST(Request, EveryClass) {
   EXPECT_EQ(start.kind, MeasurementKind::tape_zero);
   EXPECT_EQ(start.metadata.alpha_s_gon->value, 307.2);
   EXPECT_FALSE(start.metadata.alpha_s_gon->sigma.has_value());
-  EXPECT_EQ(start.metadata.note, "shaft 2");
+  ASSERT_EQ(start.metadata.notes.size(), 1u);
+  EXPECT_EQ(start.metadata.notes[0].text, "shaft 2");
+  EXPECT_EQ(start.metadata.notes[0].utc, "");  // gyrod stamps it when it takes the request
   const auto stop = parse_as<StopRequest>(R"({"class":"STOP","z":12.5,"z_sigma":0.0005})");
   EXPECT_EQ(stop.metadata.z_gon, (Reading{12.5, 0.0005}));
   const auto annotate = parse_as<AnnotateRequest>(R"({"class":"ANNOTATE","id":"m1","w1k":0.0133,"w1k_sigma":1e-7})");

@@ -132,8 +132,8 @@ TEST_F(SocketServerTest, StartAndStopGoToTheProcessingThreadAndTheRequesterGetsI
   EXPECT_EQ(std::get<StartRequest>(command.body).kind, MeasurementKind::tape_zero);
   EXPECT_EQ(command.tag, "go");
 
-  MeasurementInfo info{MeasurementId("m1"), MeasurementKind::tape_zero, "2025-03-01T10:15:02Z", {}};
-  info.metadata.note = "n1";
+  MeasurementInfo info{MeasurementId("m1"), MeasurementKind::tape_zero, "2025-03-01T10:15:02Z", {}, {}, {}};
+  info.metadata.notes = {{"2025-03-01T10:15:02Z", "n1"}};
   publish(MeasurementStarted{info, command.client, command.tag});
   const auto mine = c.read_until("MEASUREMENT");
   EXPECT_EQ(mine->at("tag"), "go");
@@ -153,6 +153,7 @@ TEST_F(SocketServerTest, StartAndStopGoToTheProcessingThreadAndTheRequesterGetsI
   summary.frames = 10;
   summary.fit.mean_incr = 0.16707;
   summary.fit.mean_sigma_incr = 4.2e-4;
+  summary.fit.state = FitState::converged;
   publish(MeasurementEnded{summary, 0, ""});
   EXPECT_EQ(watcher.read_until("SUMMARY")->at("frames"), 10);
   c.send_line(R"({"class":"RESULTS"})");
