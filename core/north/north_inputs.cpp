@@ -37,6 +37,8 @@ constexpr std::array<InputInfo, kInputCount> kInputs{{
     {"known_azimuth_gon", "gon"},
     {"known_grid_bearing_gon", "gon"},
     {"meridian_convergence_gon", "gon"},
+    {"alpha_s_k", "gon"},
+    {"u_k", "incr"},
     {"latitude_deg", "deg"},
 }};
 

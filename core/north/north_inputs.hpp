@@ -33,6 +33,8 @@ enum class InputId : std::size_t {
   known_azimuth_gon,         ///< astronomic azimuth of the target line (gives E)
   known_grid_bearing_gon,    ///< grid bearing of the target line (gives E, with the convergence)
   meridian_convergence_gon,  ///< gamma: grid bearing = azimuth - gamma
+  alpha_s_k,                 ///< gon, tracking: the mean of the circle readings (the scale zero's mean direction)
+  u_k,                       ///< incr, tracking: the mean position on the scale (how far the operator lagged)
   latitude_deg,              ///< geographic latitude (degrees, north positive)
 };
 

@@ -32,6 +32,8 @@ constexpr std::array<OutputInfo, kOutputCount> kOutputs{{
     {"e_gon", OutputKind::difference},
     {"azimuth_gon", OutputKind::direction},
     {"grid_bearing_gon", OutputKind::direction},
+    {"alpha_k_tracking_gon", OutputKind::direction},
+    {"alpha_k_difference_gon", OutputKind::difference},
 }};
 
 // Shifting by whole circles leaves every derivative alone.
@@ -134,10 +136,20 @@ OutputValues<T> evaluate_north(const NorthPlan& plan, int scale_sign, const Inpu
   put(OutputId::c_star_gon_per_incr, c_star);
   put(OutputId::dwe0_gon_per_incr, k * c * cos_lat);  // (60)
 
+  // Tracking north: while the scale zero follows the pointer, the circle readings swing
+  // about the scale zero's mean direction alpha_s_k with the pointer at u_k on average, so
+  // (15) holds with alpha_s -> alpha_s_k and u -> u_k (docs/north.md, "Tracking north").
+  std::optional<T> alpha_k_tracking;
+  if (plan.tracking_north) {
+    alpha_k_tracking =
+        wrap_direction(T(in(InputId::alpha_s_k) + sign * (q * c * in(InputId::u_k)-k * c * in(InputId::t_m))));
+    put(OutputId::alpha_k_tracking_gon, *alpha_k_tracking);
+  }
   if (!plan.gyro_north) return out;
   // (15), with the scale sign.
   const T alpha_k = wrap_direction(T(in(InputId::alpha_s) + sign * (q * c * in(InputId::u)-k * c * in(InputId::t_m))));
   put(OutputId::alpha_k_gon, alpha_k);
+  if (alpha_k_tracking) put(OutputId::alpha_k_difference_gon, wrap_difference(T(alpha_k - *alpha_k_tracking)));
   if (!plan.weisung) return out;
   const T w = wrap_direction(T(in(InputId::z)-alpha_k));  // errata 2: W = Z - alpha_K
   put(OutputId::w_gon, w);

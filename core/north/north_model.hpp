@@ -35,9 +35,11 @@ enum class OutputId : std::size_t {
   e_gon,                   ///< instrument constant E: entered or from a known line
   azimuth_gon,             ///< A = W + E
   grid_bearing_gon,        ///< t = A - gamma
+  alpha_k_tracking_gon,    ///< gyro north from tracking: (15) with the readings' mean and the tracking's u
+  alpha_k_difference_gon,  ///< alpha_K (15) - alpha_K from tracking: two independent norths compared
 };
 
-inline constexpr std::size_t kOutputCount = static_cast<std::size_t>(OutputId::grid_bearing_gon) + 1;
+inline constexpr std::size_t kOutputCount = static_cast<std::size_t>(OutputId::alpha_k_difference_gon) + 1;
 
 /// The position of a result in OutputValues.
 [[nodiscard]] constexpr std::size_t index(OutputId id) {

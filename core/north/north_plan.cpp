@@ -124,9 +124,11 @@ void plan_c(const NorthInputs& inputs, NorthPlan& plan) {
 void plan_azimuth(const NorthInputs& inputs, NorthPlan& plan) {
   const auto gyro = present_of(inputs, {t_m, u, alpha_s});
   const auto missing = missing_of(inputs, {t_m, u, alpha_s});
+  // t_m alone belongs to the tracking north when that is given.
+  const bool t_m_for_tracking = gyro.size() == 1 && inputs.has(t_m) && inputs.has(alpha_s_k) && inputs.has(u_k);
   if (gyro.size() == 3) {
     plan.gyro_north = true;
-  } else if (!gyro.empty()) {
+  } else if (!gyro.empty() && !t_m_for_tracking) {
     throw InputError(names(missing) + is_are(missing) + ": gyro north alpha_K (15) needs t_m, u and alpha_s");
   }
   if (inputs.has(z)) {
@@ -139,6 +141,18 @@ void plan_azimuth(const NorthInputs& inputs, NorthPlan& plan) {
     plan.notes.push_back("z not given: W omitted, gyro north alpha_K shown");
   } else {
     plan.notes.push_back("no azimuth measurement (t_m, u, alpha_s, z): alpha_K and W omitted, constants only");
+  }
+
+  const auto tracking = present_of(inputs, {alpha_s_k, u_k});
+  if (tracking.size() == 2) {
+    if (!inputs.has(t_m)) {
+      throw InputError("t_m is missing: the tracking north from alpha_s_k and u_k needs the tape zero as (15) does");
+    }
+    plan.tracking_north = true;
+  } else if (!tracking.empty()) {
+    const auto lacking = missing_of(inputs, {alpha_s_k, u_k});
+    throw InputError(names(lacking) + is_are(lacking) +
+                     ": the tracking north needs alpha_s_k (the readings' mean) and u_k (the tracking's mean)");
   }
 
   const auto e_inputs = present_of(inputs, {e_gon, known_azimuth_gon, known_grid_bearing_gon});

@@ -41,6 +41,7 @@ struct NorthPlan {
   ParameterSetSource parameter_set = ParameterSetSource::none;
   bool torsion_cross_check = false;  ///< (33) beside (37) when w1t, w2t and tracking are all given
   bool gyro_north = false;           ///< alpha_K (15): t_m, u, alpha_s
+  bool tracking_north = false;       ///< alpha_K from tracking: t_m, alpha_s_k, u_k
   bool weisung = false;              ///< W = Z - alpha_K: also z
   ESource e = ESource::none;
   bool azimuth = false;            ///< A = W + E (E entered)

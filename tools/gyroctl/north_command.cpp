@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/north/north_solver.hpp"
@@ -34,6 +35,7 @@ constexpr const char* kDescription =
     "                or the known constants one_plus_kt_kk and c_gon_per_incr instead\n"
     "  azimuth       t_m, u (incr), alpha_s, z (gon)\n"
     "  beyond W      e_gon or known_azimuth_gon or known_grid_bearing_gon; meridian_convergence_gon\n"
+    "  tracking north alpha_s_k (gon, the circle readings' mean), u_k (incr): compared with (15) in sigma\n"
     "  always        latitude_deg (a number, or a quantity) and scale_sign (+1 or -1)\n"
     "Results left out by the file are omitted (e.g. no azimuth: constants only); a quantity given two\n"
     "ways (frequencies and one_plus_kt_kk) is an error. Angles in gon, directions in [0, 400).\n"
@@ -41,7 +43,8 @@ constexpr const char* kDescription =
 
 int run_north(const NorthOptions& options) {
   try {
-    core::north::NorthInputs inputs = read_north_inputs(options.file);
+    const MeasurementSetFile file = read_measurement_set(options.file);
+    core::north::NorthInputs inputs = file.inputs;
     if (options.total_station_sigma_gon >= 0.0) {
       inputs = core::north::with_total_station_sigma(inputs, options.total_station_sigma_gon);
     }
@@ -51,6 +54,18 @@ int run_north(const NorthOptions& options) {
       result.notes.insert(result.notes.begin(),
                           "what-if: every total-station reading given (alpha_s1, alpha_s2, alpha_s, z) with sigma " +
                               core::north::number_text(options.total_station_sigma_gon) + " gon");
+    }
+    // An export that used results despite the checks says so; so does north.
+    if (file.meta.contains("marked") && file.meta.at("marked").is_object()) {
+      std::vector<std::string> marks;
+      for (const auto& [role, why] : file.meta.at("marked").items()) {
+        const std::string id = file.meta.contains("sources") && file.meta.at("sources").is_object()
+                                   ? file.meta.at("sources").value(role, std::string("?"))
+                                   : std::string("?");
+        marks.push_back("CAUTION: " + role + " " + id + " was named at the export despite the checks: " +
+                        (why.is_string() ? why.get<std::string>() : std::string("?")));
+      }
+      result.notes.insert(result.notes.begin(), marks.begin(), marks.end());
     }
     if (options.json) {
       std::cout << north_result_to_json(result).dump(2) << '\n';

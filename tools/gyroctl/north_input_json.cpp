@@ -135,14 +135,18 @@ json parse_strict(std::string_view text) {
 
 }  // namespace
 
-NorthInputs parse_north_inputs(std::string_view text) {
+MeasurementSetFile parse_measurement_set(std::string_view text) {
   const json document = parse_strict(text);
   if (!document.is_object()) {
     throw InputError("a measurement set is a JSON object of quantities, not " + shown(document));
   }
-  NorthInputs inputs;
+  MeasurementSetFile file;
+  NorthInputs& inputs = file.inputs;
   for (const auto& [key, value] : document.items()) {
-    if (key == "meta") continue;  // free-form provenance: station, date, operator, ...
+    if (key == "meta") {  // free-form provenance: station, date, operator, ...
+      if (value.is_object()) file.meta = value;
+      continue;
+    }
     if (key == "scale_sign") {
       inputs.scale_sign = scale_sign_from(value);
       continue;
@@ -155,10 +159,18 @@ NorthInputs parse_north_inputs(std::string_view text) {
     }
     inputs.set(*id, quantity_from(value, key));
   }
-  return inputs;
+  return file;
+}
+
+NorthInputs parse_north_inputs(std::string_view text) {
+  return parse_measurement_set(text).inputs;
 }
 
 NorthInputs read_north_inputs(const std::filesystem::path& file) {
+  return read_measurement_set(file).inputs;
+}
+
+MeasurementSetFile read_measurement_set(const std::filesystem::path& file) {
   constexpr std::size_t kMaxBytes = 1 << 20;  // a measurement set is a few kB; /dev/zero is not one
   const bool from_stdin = file == "-";
   const std::string name = from_stdin ? std::string("stdin") : file.string();
@@ -183,7 +195,7 @@ NorthInputs read_north_inputs(const std::filesystem::path& file) {
   }
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxBytes) throw InputError("larger than 1 MiB: not a measurement set");
-  return parse_north_inputs(text);
+  return parse_measurement_set(text);
 }
 
 nlohmann::ordered_json north_inputs_to_json(const NorthInputs& inputs, const nlohmann::json& meta) {

@@ -13,10 +13,20 @@
 
 namespace gyrod::tools::gyroctl {
 
+/// A measurement-set file: its inputs and its free-form "meta" object (an export's
+/// provenance: the results used, and the roles marked because they were named despite
+/// the checks).
+struct MeasurementSetFile {
+  core::north::NorthInputs inputs;
+  nlohmann::json meta = nlohmann::json::object();
+};
+
 /// Parses the text of a measurement set. Values are checked by the core (solve_north).
+[[nodiscard]] MeasurementSetFile parse_measurement_set(std::string_view text);
 [[nodiscard]] core::north::NorthInputs parse_north_inputs(std::string_view text);
 
 /// Reads and parses `file` ("-": stdin); SystemError if it cannot be read.
+[[nodiscard]] MeasurementSetFile read_measurement_set(const std::filesystem::path& file);
 [[nodiscard]] core::north::NorthInputs read_north_inputs(const std::filesystem::path& file);
 
 /// The measurement set as a file (the inverse of parse_north_inputs): for exports.

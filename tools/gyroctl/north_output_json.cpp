@@ -37,6 +37,9 @@ ordered_json north_result_to_json(const NorthResult& result) {
     out[key] = o->value;
     out[key + "_sigma"] = o->sigma;
   }
+  if (const auto* d = result.find(OutputId::alpha_k_difference_gon); d != nullptr && d->sigma > 0.0) {
+    out["alpha_k_difference_in_sigma"] = d->value / d->sigma;
+  }
   if (const auto* w = result.find(OutputId::w_gon)) out["budget"] = budget_json(*w);
 
   ordered_json budgets = ordered_json::object();

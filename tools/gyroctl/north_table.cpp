@@ -47,6 +47,10 @@ constexpr std::array kDirections{
     Label{OutputId::azimuth_gon, "A = W + E  azimuth", "gon", ""},
     Label{OutputId::grid_bearing_gon, "t = A - gamma  grid bearing", "gon", ""},
 };
+constexpr std::array kTracking{
+    Label{OutputId::alpha_k_tracking_gon, "alpha_K from tracking", "gon", "(15) on alpha_s_k, u_k"},
+    Label{OutputId::alpha_k_difference_gon, "alpha_K (15) - alpha_K tracking", "gon", ""},
+};
 
 template <class... Args>
 std::string format(const char* pattern, Args... args) {
@@ -85,6 +89,11 @@ std::string equation_text(const NorthResult& result, const Label& label) {
       return plan.c == CSource::settings ? "(24)" : "(64)";
     case OutputId::e_gon:
       return plan.e == core::north::ESource::entered ? "given" : "known line";
+    case OutputId::alpha_k_difference_gon:
+      if (const OutputEstimate* o = result.find(label.id); o != nullptr && o->sigma > 0.0) {
+        return format("%+.2f sigma", o->value / o->sigma);
+      }
+      return "";
     default:
       return std::string(label.equation);
   }
@@ -149,6 +158,10 @@ std::string north_result_table(const NorthResult& result, const NorthInputs& inp
   if (result.find(OutputId::alpha_k_gon) != nullptr) {
     out += "\n  Gyro north and azimuth\n";
     add_rows(out, result, kDirections);
+  }
+  if (result.find(OutputId::alpha_k_tracking_gon) != nullptr) {
+    out += "\n  Tracking north (the circle readings' mean; independent of the azimuth measurement)\n";
+    add_rows(out, result, kTracking);
   }
 
   if (result.find(OutputId::w_gon) != nullptr) {
