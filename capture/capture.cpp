@@ -148,9 +148,11 @@ double Capture::thread_cpu_s() const {
 void Capture::set_state(CaptureState state, const std::string& reason) {
   const CaptureState previous = state_.exchange(state);
   if (previous == state) return;
-  const LogLevel level = state == CaptureState::streaming || state == CaptureState::ended     ? LogLevel::notice
-                         : state == CaptureState::opening || state == CaptureState::reopening ? LogLevel::info
-                                                                                              : LogLevel::warning;
+  const LogLevel level =
+      state == CaptureState::streaming || state == CaptureState::ended ? LogLevel::notice
+      : state == CaptureState::opening || state == CaptureState::reopening || state == CaptureState::stopped
+          ? LogLevel::info
+          : LogLevel::warning;
   logf(settings_.log, level, "capture %s: %s -> %s: %s", settings_.device_path.c_str(),
        std::string(to_string(previous)).c_str(), std::string(to_string(state)).c_str(), reason.c_str());
   if (settings_.on_state) settings_.on_state(state, reason);

@@ -325,6 +325,19 @@ Config parse_config(std::string_view text, std::string_view source_name) {
   return c;
 }
 
+void apply_display_sections(const toml::table& owner, std::string_view owner_name, std::string_view source_name,
+                            Config& config) {
+  Diagnostics diagnostics{std::string(source_name), {}, nullptr};
+  TomlSection top(&owner, std::string(owner_name), diagnostics);
+  read_scale(top.section("scale"), config);
+  read_pointer(top.section("pointer"), config);
+  if (!diagnostics.messages.empty()) {
+    std::string all;
+    for (const auto& m : diagnostics.messages) all += (all.empty() ? "" : "\n") + m;
+    throw InputError(all);
+  }
+}
+
 Config load_config_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

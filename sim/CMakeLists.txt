@@ -5,6 +5,7 @@ add_library(gyrod_sim STATIC
   display_renderer.cpp
   measurement_simulator.cpp
   params_json.cpp
+  set_up.cpp  # a consistent set-up from one instrument (issue 12)
 )
 gyrod_target_defaults(gyrod_sim)
 target_link_libraries(gyrod_sim

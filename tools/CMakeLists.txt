@@ -1,5 +1,5 @@
 # Command-line tools.
-add_executable(gyrosim gyrosim.cpp)
+add_executable(gyrosim gyrosim.cpp gyrosim_set_up.cpp)
 gyrod_target_defaults(gyrosim)
 target_link_libraries(gyrosim PRIVATE gyrod_sim gyrod_capture CLI11::CLI11)
 add_subdirectory(gyroctl)

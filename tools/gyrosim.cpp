@@ -1,6 +1,7 @@
 // gyrosim: writes a simulated gyro measurement to disk as an image-sequence directory
 // (docs/image-sequence.md) plus its ground truth:
 //   frames.csv (file,t)  000000.png ...  truth.csv (file,t,u_incr,x_px)  sim.json
+// or, with --set-up DIR, a whole set-up from one instrument (tools/gyrosim_set_up.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "core/error.hpp"
 #include "sim/measurement_simulator.hpp"
 #include "sim/params_json.hpp"
+#include "tools/gyrosim_set_up.hpp"
 
 namespace {
 
@@ -36,7 +38,57 @@ struct Options {
   std::vector<std::string> overrides;
   bool print_params = false;
   bool quiet = false;
+  fs::path set_up;
+  double tape_duration_s = -1.0;
+  double tracking_duration_s = -1.0;
+  double tracking_fps = -1.0;
+  int readings = 16;
 };
+
+image_sequence::ImageFormat image_format(const std::string& name) {
+  return name == "png"   ? image_sequence::ImageFormat::png
+         : name == "jpg" ? image_sequence::ImageFormat::jpeg
+                         : image_sequence::ImageFormat::pgm;
+}
+
+int run_set_up(const Options& o) {
+  gyrod::sim::SetUpSpec spec;
+  if (!o.size.empty()) {
+    int w = 0;
+    int h = 0;
+    char tail = 0;
+    if (std::sscanf(o.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 64 || h < 48) {
+      throw InputError("--size '" + o.size + "' must look like 320x240 (at least 64x48)");
+    }
+    spec.width_px = w;
+    spec.height_px = h;
+  }
+  if (o.fps > 0.0) spec.fps = spec.tracking_fps = o.fps;
+  if (o.tracking_fps > 0.0) spec.tracking_fps = o.tracking_fps;
+  if (o.duration_s > 0.0) spec.gyro_duration_s = o.duration_s;
+  if (o.tape_duration_s > 0.0) spec.tape_duration_s = o.tape_duration_s;
+  if (o.tracking_duration_s > 0.0) spec.tracking_duration_s = o.tracking_duration_s;
+  spec.readings.count = o.readings;
+  if (o.seed_given) spec.seed = o.seed;
+  const auto progress = [&o](const std::string& line) {
+    if (!o.quiet) std::fprintf(stderr, "gyrosim: %s\n", line.c_str());
+  };
+  const nlohmann::json truth =
+      gyrod::tools::write_set_up(spec, o.set_up, image_format(o.format), o.jpeg_quality, progress);
+  const auto& r = truth.at("results");
+  std::printf("gyrosim: wrote a simulated set-up (tape zero, two settings, tracking, azimuth) to %s\n",
+              o.set_up.c_str());
+  std::printf(
+      "  instrument: NOTES.md's consistent parameter set at latitude %.2f deg, C %.5f gon/incr, t_m %.5f incr\n",
+      spec.instrument.latitude_deg, spec.instrument.c_gon_per_incr, spec.instrument.t_m_incr);
+  std::printf("  truth: 1 + kT/kK %.7f, alpha_K %.5f gon, W %.5f gon (truth.json has every constant)\n",
+              r.at("one_plus_kt_kk").get<double>(), r.at("alpha_k_gon").get<double>(), r.at("w_gon").get<double>());
+  std::printf(
+      "  files: setup.toml (the set file), tracking-readings.csv, truth.json and one directory per measurement\n");
+  std::printf("next: gyroctl evaluate %s/setup.toml -o %s/set.json --state-dir %s/results\n", o.set_up.c_str(),
+              o.set_up.c_str(), o.set_up.c_str());
+  return 0;
+}
 
 gyrod::sim::SimulationParams build_params(const Options& o) {
   gyrod::sim::SimulationParams p;
@@ -80,9 +132,7 @@ int run(const Options& o) {
     return 0;
   }
   gyrod::sim::MeasurementSimulator simulator(params);  // validates everything first
-  const auto format = o.format == "png"   ? image_sequence::ImageFormat::png
-                      : o.format == "jpg" ? image_sequence::ImageFormat::jpeg
-                                          : image_sequence::ImageFormat::pgm;
+  const auto format = image_format(o.format);
   for (const char* mine : {"truth.csv", "sim.json"}) {
     if (fs::exists(o.out / mine)) {
       throw InputError((o.out / mine).string() +
@@ -151,7 +201,9 @@ int main(int argc, char** argv) {
       "  gyrosim --out /tmp/gyro --duration 120\n"
       "  gyrosim --out /tmp/tape --signal tape-zero --scene hard --format jpg\n"
       "  gyrosim --out /tmp/x --set scene.polarity=bright --set timing.drop_probability=0.01\n"
-      "  gyrosim --print-params     (every parameter, its value and unit in the name)"};
+      "  gyrosim --print-params     (every parameter, its value and unit in the name)\n"
+      "  gyrosim --set-up /tmp/station          (a whole set-up from one instrument, with setup.toml and truth)\n"
+      "  gyrosim --set-up /tmp/ci --size 320x120 --fps 5 --duration 300 --tape-duration 120 --tracking-duration 60"};
   Options o;
   app.add_option("-o,--out", o.out, "Output directory (created; must not hold a recording yet)");
   app.add_option("--signal", o.signal, "Signal preset: gyro (Table 2 gyro set) or tape-zero")
@@ -175,8 +227,32 @@ int main(int argc, char** argv) {
   app.add_option("--set", o.overrides, "Override one parameter: path.key=value (repeatable)");
   app.add_flag("--print-params", o.print_params, "Print the resulting parameters as JSON and exit");
   app.add_flag("-q,--quiet", o.quiet, "No progress on stderr");
+  app.add_option("--set-up", o.set_up,
+                 "Render a whole set-up from one instrument (tape zero, two settings, tracking with its circle "
+                 "readings, azimuth) into DIR, with the set file of gyroctl evaluate and the truth; --size, --fps, "
+                 "--duration (of the gyro measurements), --seed and --format apply");
+  app.add_option("--tape-duration", o.tape_duration_s, "--set-up: the tape-zero measurement's length, s (default 240)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tracking-duration", o.tracking_duration_s,
+                 "--set-up: the filmed part of the tracking run, s (default 520; the readings span one swing)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tracking-fps", o.tracking_fps, "--set-up: the tracking film's frame rate (>= 4 for w2K)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--readings", o.readings, "--set-up: circle readings during tracking (default 16)")
+      ->check(CLI::Range(2, 2000));
   CLI11_PARSE(app, argc, argv);
   o.seed_given = seed->count() > 0;
+  if (!o.set_up.empty()) {
+    try {
+      return run_set_up(o);
+    } catch (const InputError& e) {
+      std::cerr << "gyrosim: " << e.what() << '\n';
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "gyrosim: " << e.what() << '\n';
+      return 1;
+    }
+  }
   if (!o.print_params && o.out.empty()) {
     std::cerr << "gyrosim: --out DIR is required (where to write the frames); see --help\n";
     return 2;

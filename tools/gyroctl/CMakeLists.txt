@@ -15,12 +15,15 @@ target_link_libraries(gyroctl_north PUBLIC gyrod_core nlohmann_json::nlohmann_js
 add_library(gyroctl_client STATIC
   command_support.cpp
   export_roles.cpp
+  readings_csv.cpp
   frame_image.cpp
   gyrod_client.cpp
   interrupt_signals.cpp
   measurement_text.cpp
+  offline_evaluation.cpp
   results_table.cpp
   scale_report.cpp
+  setup_file.cpp
   status_view.cpp
   terminal_screen.cpp
   text_format.cpp
@@ -33,9 +36,12 @@ target_link_libraries(gyroctl_client
 
 add_executable(gyroctl
   main.cpp
+  annotate_command.cpp
   calibrate_scale_command.cpp
+  evaluate_command.cpp
   export_command.cpp
   north_command.cpp
+  reading_command.cpp
   record_command.cpp
   results_command.cpp
   start_command.cpp

@@ -27,6 +27,7 @@ struct ExportOptions {
   ExportRoles roles;
   std::string output;
   bool force = false;
+  bool allow_mixed_scale = false;
   bool json = false;
 };
 
@@ -61,24 +62,17 @@ void write_file(const std::string& path, const std::string& text, bool force) {
 
 int run_export(const ExportOptions& o) {
   GyrodClient client(resolve_socket_path(o.socket));
-  ExportRoles roles = o.roles;
-  if (!o.ids.empty() || roles.tape_zero || roles.gyro1 || roles.gyro2 || roles.tracking || roles.azimuth) {
-    const nlohmann::json results = client.request({{"class", "RESULTS"}}, "RESULTS");
-    roles = assign_roles(o.ids, o.roles, results.at("results"));
-  }
-  nlohmann::json request = {{"class", "EXPORT"}};
-  add_roles(roles, request);
-  nlohmann::json reply = client.request(request, "EXPORT");
+  nlohmann::json reply = client.request(export_request(o.ids, o.roles, o.allow_mixed_scale), "EXPORT");
   reply.erase("tag");
   if (o.json) {
     std::cout << reply.dump() << '\n';
     return 0;
   }
   nlohmann::json set = reply.at("set");
-  set["meta"] = {{"exported_utc", utc_now()},
-                 {"exported_by", "gyroctl export"},
-                 {"gyrod", client.version().value("release", "")},
-                 {"sources", reply.at("sources")}};
+  nlohmann::json& meta = set["meta"];
+  meta["exported_utc"] = utc_now();
+  meta["exported_by"] = "gyroctl export";
+  meta["gyrod"] = client.version().value("release", "");
   const std::string text = set.dump(2) + "\n";
   const bool to_stdout = o.output.empty() || o.output == "-";
   std::ostream& info = to_stdout ? std::cerr : std::cout;
@@ -88,15 +82,7 @@ int run_export(const ExportOptions& o) {
     write_file(o.output, text, o.force);
     info << "wrote the measurement set to " << o.output << '\n';
   }
-  for (const auto& [role, id] : reply.at("sources").items()) {
-    info << "  " << role << std::string(role.size() < 10 ? 10 - role.size() : 1, ' ') << id.get<std::string>() << '\n';
-  }
-  if (!reply.at("missing").empty()) {
-    std::string missing;
-    for (const auto& m : reply.at("missing")) missing += (missing.empty() ? "" : ", ") + m.get<std::string>();
-    info << "  missing   " << missing << " (no result provides them; gyroctl north computes what the rest allows)\n";
-  }
-  info << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';
+  info << export_report(reply) << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';
   return 0;
 }
 
@@ -106,11 +92,14 @@ void add_export_command(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* exp = app.add_subcommand(
       "export",
-      "Write the measurement set for `gyroctl north` from gyrod's results: t_m from the tape-zero result, u1, u2,\n"
-      "alpha_s1, alpha_s2, w1, w2 from the two gyro results at settings, w1k, w2k from tracking, u, alpha_s, z from\n"
-      "the azimuth result (a gyro result with z), latitude and scale sign from gyrod's config. List the ids to use\n"
-      "(roles follow from their kind; gyro results without z are settings 1 and 2, oldest first) or name roles;\n"
-      "any role left open takes gyrod's latest suitable result.");
+      "Write the measurement set for `gyroctl north` from gyrod's results: t_m, w1t from the tape-zero result; u1,\n"
+      "u2, alpha_s1, alpha_s2, w1, w2 from the two gyro results at settings (gyro results without z); w1k, w2k and\n"
+      "the tracking north alpha_s_k, u_k from the tracking result; u, alpha_s, z from the azimuth result (the gyro\n"
+      "result with z); latitude and scale sign as stored with the results. List the ids to use (their roles follow\n"
+      "from kind and z) or name roles; any role left open takes gyrod's latest suitable result. A result that is\n"
+      "not converged, was recovered after a crash or lacks what its role needs is refused with the reason unless\n"
+      "its role is named (--gyro1 ID ...): then it is used and marked in the set. One result never fills two roles;\n"
+      "results from different latitudes or [scale] settings do not make a set.");
   exp->add_option("ID", o->ids, "Result ids (gyroctl results lists them)");
   exp->add_option("--tape-zero", o->roles.tape_zero, "The tape-zero result for t_m");
   exp->add_option("--gyro1", o->roles.gyro1, "The gyro result at the first setting (u1, alpha_s1)");
@@ -119,6 +108,8 @@ void add_export_command(CLI::App& app) {
   exp->add_option("--azimuth", o->roles.azimuth, "The gyro result with z for the azimuth (u, alpha_s, z)");
   exp->add_option("-o,--output", o->output, "Write the set to FILE (default: stdout); an existing file needs --force");
   exp->add_flag("--force", o->force, "Replace an existing FILE");
+  exp->add_flag("--allow-mixed-scale", o->allow_mixed_scale,
+                "Accept results read with different [scale] settings (each calibrated on its own display image)");
   add_socket_option(exp, o->socket);
   exp->add_flag("--json", o->json, "Print gyrod's EXPORT record as it came (set, sources, missing)");
   exp->footer(
@@ -126,6 +117,7 @@ void add_export_command(CLI::App& app) {
       "  gyroctl export -o site12.json                       # the latest suitable results\n"
       "  gyroctl export 20250301-091002-tape-zero 20250301-093015-gyro 20250301-101502-gyro -o site12.json\n"
       "  gyroctl export --azimuth 20250301-111502-gyro -o site12.json\n"
+      "  gyroctl export --gyro2 20250301-101502-gyro -o site12.json    # use it although it is not converged\n"
       "  gyroctl north site12.json\n"
       "Exit status: 0 written, 1 gyrod refused or cannot be reached, 2 bad id or FILE.");
   exp->callback([o] { exit_with(guarded("export", [&] { return run_export(*o); })); });

@@ -1,76 +1,52 @@
 #include "tools/gyroctl/export_roles.hpp"
 
-#include <algorithm>
-
-#include "core/error.hpp"
+#include <array>
 
 namespace gyrod::tools::gyroctl {
 
-namespace {
-
 using nlohmann::json;
 
-const json* find_result(const json& results, const std::string& id) {
-  for (const json& r : results) {
-    if (r.value("id", "") == id) return &r;
-  }
-  return nullptr;
+json export_request(const std::vector<std::string>& ids, const ExportRoles& named, bool allow_mixed_scale) {
+  json request = {{"class", "EXPORT"}};
+  if (!ids.empty()) request["ids"] = ids;
+  if (named.tape_zero) request["tape_zero"] = *named.tape_zero;
+  if (named.gyro1) request["gyro1"] = *named.gyro1;
+  if (named.gyro2) request["gyro2"] = *named.gyro2;
+  if (named.tracking) request["tracking"] = *named.tracking;
+  if (named.azimuth) request["azimuth"] = *named.azimuth;
+  if (allow_mixed_scale) request["allow_mixed_scale"] = true;
+  return request;
 }
 
-void take(std::optional<std::string>& role, const char* name, const std::string& id) {
-  if (role && *role != id) {
-    throw InputError("two results for " + std::string(name) + " (" + *role + " and " + id +
-                     "): list one, or name it with --" + name);
+std::string export_report(const json& reply) {
+  std::string out;
+  const json sources = reply.value("sources", json::object());
+  const json marked = reply.value("marked", json::object());
+  for (const char* role : {"tape_zero", "gyro1", "gyro2", "tracking", "azimuth"}) {
+    if (!sources.contains(role)) continue;
+    const std::string name(role);
+    out += "  " + name + std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') + sources.value(role, "");
+    if (marked.contains(role)) out += "   MARKED: named despite the checks: " + marked.value(role, "");
+    out += "\n";
   }
-  role = id;
-}
-
-}  // namespace
-
-ExportRoles assign_roles(const std::vector<std::string>& ids, const ExportRoles& explicit_roles, const json& results) {
-  ExportRoles roles = explicit_roles;
-  for (const auto* named : {&roles.tape_zero, &roles.gyro1, &roles.gyro2, &roles.tracking, &roles.azimuth}) {
-    if (*named && find_result(results, **named) == nullptr) {
-      throw InputError(**named + ": no such result (gyroctl results lists them)");
+  const auto list = [&reply](const char* key) {
+    std::string text;
+    if (!reply.contains(key) || !reply.at(key).is_array()) return text;
+    for (const auto& m : reply.at(key)) text += (text.empty() ? "" : ", ") + m.get<std::string>();
+    return text;
+  };
+  if (const std::string missing = list("missing"); !missing.empty()) {
+    out += "  missing   " + missing + " (no result provides them; gyroctl north computes what the rest allows)\n";
+  }
+  if (reply.contains("skipped") && reply.at("skipped").is_array()) {
+    for (const auto& s : reply.at("skipped")) {
+      out += "  not used  " + s.get<std::string>() + " (name it for its role to use it anyway)\n";
     }
   }
-  std::vector<std::string> settings;  // gyro results without z, in the order gyrod lists them
-  for (const json& r : results) {
-    const std::string id = r.value("id", "");
-    if (std::find(ids.begin(), ids.end(), id) == ids.end()) continue;
-    const std::string kind = r.value("kind", "");
-    if (kind == "tape-zero") {
-      take(roles.tape_zero, "tape-zero", id);
-    } else if (kind == "tracking") {
-      take(roles.tracking, "tracking", id);
-    } else if (r.contains("z")) {
-      take(roles.azimuth, "azimuth", id);
-    } else if (id != roles.gyro1.value_or("") && id != roles.gyro2.value_or("")) {
-      settings.push_back(id);
-    }
+  if (reply.contains("notes") && reply.at("notes").is_array()) {
+    for (const auto& n : reply.at("notes")) out += "  note      " + n.get<std::string>() + "\n";
   }
-  for (const auto& id : ids) {
-    if (find_result(results, id) == nullptr) throw InputError(id + ": no such result (gyroctl results lists them)");
-  }
-  for (const auto& id : settings) {
-    if (!roles.gyro1) {
-      roles.gyro1 = id;
-    } else if (!roles.gyro2) {
-      roles.gyro2 = id;
-    } else {
-      throw InputError("more than two gyro results at settings (" + *roles.gyro1 + ", " + *roles.gyro2 + ", " + id +
-                       "): list two, or name them with --gyro1 and --gyro2");
-    }
-  }
-  return roles;
-}
-
-void add_roles(const ExportRoles& roles, json& request) {
-  if (roles.tape_zero) request["tape_zero"] = *roles.tape_zero;
-  if (roles.gyro1) request["gyro1"] = *roles.gyro1;
-  if (roles.gyro2) request["gyro2"] = *roles.gyro2;
-  if (roles.tracking) request["tracking"] = *roles.tracking;
-  if (roles.azimuth) request["azimuth"] = *roles.azimuth;
+  return out;
 }
 
 }  // namespace gyrod::tools::gyroctl

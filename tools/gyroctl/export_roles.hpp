@@ -1,9 +1,9 @@
 #pragma once
-// Which result plays which role in the measurement set `gyroctl north` reads
-// (docs/protocol.md, EXPORT): from the ids the surveyor lists, by their kind and
-// metadata (the tape-zero result; the tracking result; the gyro result with z is the
-// azimuth; the other gyro results, oldest first, are settings 1 and 2), plus roles
-// named explicitly. gyrod picks the latest suitable result for any role left open.
+// What `gyroctl export` asks gyrod for and what it says about the answer (docs/protocol.md,
+// EXPORT). gyrod assigns the roles (daemon/measurement_set.hpp): listed ids take their role
+// from kind and metadata (the tape-zero result; the tracking result; the gyro result with z
+// is the azimuth; the gyro results without z are the settings, oldest first) and must pass
+// the checks; a role named explicitly is taken whatever the checks say, and marked.
 
 #include <optional>
 #include <string>
@@ -21,12 +21,12 @@ struct ExportRoles {
   std::optional<std::string> azimuth;
 };
 
-/// `results`: the RESULTS array (oldest first). Throws InputError naming the id or the
-/// role: an unknown id, two results for one role, an id of the wrong kind for its role.
-[[nodiscard]] ExportRoles assign_roles(const std::vector<std::string>& ids, const ExportRoles& explicit_roles,
-                                       const nlohmann::json& results);
+/// The EXPORT request: listed ids, named roles, and whether mixed [scale] settings are allowed.
+[[nodiscard]] nlohmann::json export_request(const std::vector<std::string>& ids, const ExportRoles& named,
+                                            bool allow_mixed_scale);
 
-/// The EXPORT request's role fields.
-void add_roles(const ExportRoles& roles, nlohmann::json& request);
+/// The lines `gyroctl export` prints about an EXPORT reply: each role and its result, what
+/// is missing, what was marked or passed over and why.
+[[nodiscard]] std::string export_report(const nlohmann::json& reply);
 
 }  // namespace gyrod::tools::gyroctl

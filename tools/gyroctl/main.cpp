@@ -14,8 +14,11 @@ int main(int argc, char** argv) {
       "  gyroctl status                   what gyrod is doing (source, fps, frames lost, journal, fit)\n"
       "  gyroctl start gyro --alpha-s 307.2   start a measurement (tape-zero, gyro, tracking)\n"
       "  gyroctl stop                     end it and print its result\n"
+      "  gyroctl reading 308.6123         tracking: a circle reading, as you read it (w1K from them)\n"
+      "  gyroctl annotate ID --note TEXT  add a note or a forgotten reading to a result\n"
       "  gyroctl results                  the finished measurements\n"
       "  gyroctl export -o set.json       the measurement set for gyroctl north\n"
+      "  gyroctl evaluate setup.toml -o set.json   evaluate a set-up's recordings in the office\n"
       "  gyroctl north set.json           calibration constants, gyro north and azimuth with sigmas\n"
       "  gyroctl record check.gyrodrec --seconds 60   record the camera's frames for a replay\n"
       "  gyroctl calibrate-scale --live   propose the [scale] config from the current frame\n"
@@ -27,9 +30,12 @@ int main(int argc, char** argv) {
   gyrod::tools::gyroctl::add_status_command(app);
   gyrod::tools::gyroctl::add_start_command(app);
   gyrod::tools::gyroctl::add_stop_command(app);
+  gyrod::tools::gyroctl::add_annotate_command(app);
+  gyrod::tools::gyroctl::add_reading_command(app);
   gyrod::tools::gyroctl::add_results_command(app);
   gyrod::tools::gyroctl::add_export_command(app);
   gyrod::tools::gyroctl::add_north_command(app);
+  gyrod::tools::gyroctl::add_evaluate_command(app);
   gyrod::tools::gyroctl::add_record_command(app);
   gyrod::tools::gyroctl::add_calibrate_scale_command(app);
   try {

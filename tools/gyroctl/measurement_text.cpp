@@ -23,8 +23,29 @@ std::string metadata_text(const json& r) {
   };
   reading("alpha_s", "alpha_s_sigma", "gon", 5);
   reading("z", "z_sigma", "gon", 5);
-  reading("w1k", "w1k_sigma", "rad/s", 9);
+  if (text(r, "w1k_source") != "readings") reading("w1k", "w1k_sigma", "rad/s", 9);
   if (r.contains("note")) add("note \"" + text(r, "note") + "\"");
+  return out;
+}
+
+std::string readings_text(const json& r) {
+  const auto count = number(r, "readings");
+  if (!count) return "no circle readings";
+  std::string out = fixed(*count, 0) + " circle readings";
+  if (const auto rejected = number(r, "readings_rejected"); rejected && *rejected > 0) {
+    out += " (" + fixed(*rejected, 0) + " left out as blunders)";
+  }
+  const auto w1k = number(r, "w1k");
+  const auto mean = number(r, "readings_mean");
+  if (w1k && mean && text(r, "w1k_source") == "readings") {
+    out += ": w1k " + value_sigma(*w1k, number(r, "w1k_sigma"), 8) + " rad/s (period " + fixed(period_s(*w1k), 1) +
+           " s), tracking mean " + value_sigma(*mean, number(r, "readings_mean_sigma"), 4) + " gon";
+  } else if (mean) {
+    out += ": tracking mean " + value_sigma(*mean, number(r, "readings_mean_sigma"), 4) +
+           " gon (w1k as entered: " + fixed(w1k.value_or(0.0), 9) + " rad/s)";
+  } else {
+    out += ": w1k not yet: " + text(r, "readings_reason");
+  }
   return out;
 }
 
@@ -55,6 +76,7 @@ std::string summary_text(const json& s) {
   out += "  fit        " + state_words(text(s, "state")) + "\n";
   const std::string meta = metadata_text(s);
   if (!meta.empty()) out += "  metadata   " + meta + "\n";
+  if (s.contains("readings")) out += "  readings   " + readings_text(s) + "\n";
   return out;
 }
 

@@ -14,5 +14,8 @@ namespace gyrod::tools::gyroctl {
 [[nodiscard]] std::string summary_text(const nlohmann::json& summary);
 /// The metadata fields present (alpha_s, z, w1k, note), e.g. "alpha_s 307.2 ± 0.001 gon".
 [[nodiscard]] std::string metadata_text(const nlohmann::json& record);
+/// The readings fit of a tracking record: "16 circle readings: w1k 0.013306 ± 1.0e-05 rad/s
+/// (period 472.2 s), tracking mean 307.0987 ± 0.0023 gon", or why w1k is not there yet.
+[[nodiscard]] std::string readings_text(const nlohmann::json& record);
 
 }  // namespace gyrod::tools::gyroctl

@@ -23,6 +23,12 @@ void add_stop_command(CLI::App& app);
 void add_results_command(CLI::App& app);
 /// `gyroctl export [ID...] [-o FILE]`: the measurement set for `gyroctl north`.
 void add_export_command(CLI::App& app);
+/// `gyroctl annotate ID [metadata]`: a note or a forgotten reading, added to a result.
+void add_annotate_command(CLI::App& app);
+/// `gyroctl reading HZ | --import FILE.csv`: circle readings of a tracking run (w1K).
+void add_reading_command(CLI::App& app);
+/// `gyroctl evaluate SETUP.toml -o SET.json`: a set-up's recordings, evaluated offline.
+void add_evaluate_command(CLI::App& app);
 /// `gyroctl record FILE [--seconds N]`: a native recording, written by gyrod.
 void add_record_command(CLI::App& app);
 /// `gyroctl calibrate-scale [IMAGE | --live]`: proposes the [scale] config.
