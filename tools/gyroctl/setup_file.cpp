@@ -46,7 +46,14 @@ void only_known(const toml::table& table, const Keys& known, const fs::path& fil
     const std::string_view k = key.str();
     if (std::find(known.begin(), known.end(), k) != known.end()) continue;
     std::string message = where(file, value) + owner + "unknown key '" + std::string(k) + "'";
-    if (const auto near = core::nearest_name(k, known)) message += " (did you mean '" + std::string(*near) + "'?)";
+    // A long enough prefix is a near miss too: latitude -> latitude_deg.
+    const auto distance = [](std::string_view a, std::string_view b) {
+      const bool prefix = a.size() >= 3 && (b.starts_with(a) || a.starts_with(b));
+      return prefix ? std::size_t{1} : core::edit_distance(a, b);
+    };
+    if (const auto near = core::nearest_name(k, known, distance)) {
+      message += " (did you mean '" + std::string(*near) + "'?)";
+    }
     throw InputError(message + "; docs/gyroctl.md lists the set file's keys");
   }
 }

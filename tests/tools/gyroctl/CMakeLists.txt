@@ -6,3 +6,8 @@ add_test(NAME tools.gyroctl_cli
 set_tests_properties(tools.gyroctl_cli PROPERTIES LABELS "tools" TIMEOUT 300)
 
 gyrod_add_gtest(tools_gyroctl_text_test SOURCES gyroctl_text_test.cpp LIBS gyroctl_client)
+
+# gyroctl evaluate (issue 12): each recording format through the pipeline, the set file.
+gyrod_add_gtest(tools_gyroctl_evaluate_test SOURCES evaluate_test.cpp
+  LIBS gyroctl_client gyrod_sim ext::opencv_imgproc ext::opencv_videoio
+  LABELS threads)

@@ -2,7 +2,8 @@
 """gyroctl end to end: the real gyroctl against the shipped gyrod on the built-in
 simulated gyro, over gyrod's real socket in a private directory.
 
-Covers status, start/stop, watch --lines, results, export (read back by gyroctl north),
+Covers status, start/stop, watch --lines, results, annotate (notes appended, never
+replaced), reading (refused outside tracking), export (read back by gyroctl north),
 record, calibrate-scale on the recorded frame, and the error paths: gyrod not running
 (exit 1, the socket path and the fix named), bad arguments (exit 2, a --help hint),
 gyroctl north on a missing file (exit 2, the path named).
@@ -75,7 +76,8 @@ try:
     check(rc == 2 and missing in err and out == "", f"north missing file: exit {rc}: {err!r}")
 
     # --- Every subcommand's --help teaches: an example line for each.
-    for sub in ["status", "watch", "start", "stop", "results", "export", "record", "calibrate-scale"]:
+    for sub in ["status", "watch", "start", "stop", "results", "export", "record", "calibrate-scale", "annotate",
+                "reading", "evaluate"]:
         rc, out, _ = gyroctl(sub, "--help")
         check(rc == 0 and "Examples:" in out and f"gyroctl {sub}" in out, f"{sub} --help has no examples")
 
@@ -181,12 +183,33 @@ try:
     check(len(ours) == 1 and ours[0].get("alpha_s") == 307.2 and ours[0].get("z") == 42.3456,
           f"results --json: {out[:400]!r}")
 
+    # --- annotate: a note is appended with gyrod's time; the start note stays.
+    rc, out, err = gyroctl("annotate", mid, "--note", "checked", "--json", "--socket", sock)
+    annotated = json.loads(out) if rc == 0 else {}
+    check(rc == 0 and annotated.get("event") == "annotated", f"annotate: exit {rc}: {out!r} {err}")
+    notes = annotated.get("notes", [])
+    check([n.get("text") for n in notes] == ["setting 1", "checked"] and all(n.get("utc") for n in notes),
+          f"annotate notes: {notes}")
+    check(annotated.get("note") == "setting 1; checked", f"annotate note: {annotated.get('note')!r}")
+    rc, _, err = gyroctl("annotate", mid, "--socket", sock)
+    check(rc == 2 and "nothing to add" in err, f"annotate without metadata: exit {rc}: {err!r}")
+    rc, _, err = gyroctl("annotate", "no-such-id", "--note", "x", "--socket", sock)
+    check(rc == 1 and "no measurement with id no-such-id" in err, f"annotate unknown id: exit {rc}: {err!r}")
+    # --- reading: circle readings belong to a tracking measurement.
+    rc, _, err = gyroctl("reading", "307.1234", "--socket", sock)
+    check(rc == 1 and "no measurement is running" in err, f"reading while idle: exit {rc}: {err!r}")
+    rc, _, err = gyroctl("reading", "307.1234", "--id", mid, "--t", "12", "--socket", sock)
+    check(rc == 1 and "tracking" in err, f"reading for a gyro result: exit {rc}: {err!r}")
+
     # --- export: a file gyroctl north reads. gyrod has one gyro result with z (the
-    # azimuth role); north computes what that allows and names what is missing, and
-    # never fails on the file's form.
+    # azimuth role), named here, so it is used even if it has not converged (and then
+    # marked); north computes what that allows and names what is missing, and never
+    # fails on the file's form.
     exported = os.path.join(tmp, "set.json")
-    rc, out, err = gyroctl("export", "-o", exported, "--socket", sock)
+    rc, out, err = gyroctl("export", "--azimuth", mid, "-o", exported, "--socket", sock)
     check(rc == 0 and exported in out and "gyroctl north" in out, f"export: exit {rc}: {out!r} {err}")
+    converged = summary.get("state") == "converged"
+    check(converged == ("MARKED" not in out), f"export marks an unconverged azimuth: {summary.get('state')}: {out!r}")
     rc, _, err = gyroctl("export", "-o", exported, "--socket", sock)
     check(rc == 2 and "--force" in err, f"export over an existing file: exit {rc}: {err!r}")
     rc, _, err = gyroctl("export", "no-such-result", "--socket", sock)
@@ -195,6 +218,7 @@ try:
         data = json.load(open(exported))
         check(data.get("latitude_deg") == 50.92 and data.get("scale_sign") in (1, -1), f"export set: {data}")
         check(data.get("meta", {}).get("sources", {}).get("azimuth") == mid, f"export sources: {data}; results: {ours}")
+        check(("azimuth" in data["meta"].get("marked", {})) != converged, f"export marked: {data['meta']}")
         if "u" in data:
             check(abs(data["u"]["value"] - ours[0]["mean"]) < 1e-12 and data["z"]["value"] == 42.3456,
                   f"export u/z: {data}")

@@ -284,55 +284,49 @@ TEST(MeasurementText, StartedAndSummary) {
   EXPECT_THAT(summary_text(summary), HasSubstr("not determined"));
 }
 
-TEST(ExportRolesTest, IdsTakeTheirRolesByKind) {
-  const json results = results_fixture();
-  const ExportRoles roles = assign_roles({"e-azimuth", "c-gyro", "d-track", "b-gyro", "a-tape"}, {}, results);
-  EXPECT_EQ(roles.tape_zero, "a-tape");
-  EXPECT_EQ(roles.gyro1, "b-gyro");  // oldest first, whatever the order listed
-  EXPECT_EQ(roles.gyro2, "c-gyro");
-  EXPECT_EQ(roles.tracking, "d-track");
-  EXPECT_EQ(roles.azimuth, "e-azimuth");
-  json request;
-  add_roles(roles, request);
-  EXPECT_EQ(request, json({{"tape_zero", "a-tape"},
-                           {"gyro1", "b-gyro"},
-                           {"gyro2", "c-gyro"},
-                           {"tracking", "d-track"},
-                           {"azimuth", "e-azimuth"}}));
-  // A named role wins, the listed gyro result fills the other setting.
+TEST(ExportRolesTest, TheRequestCarriesListedIdsAndNamedRoles) {
   ExportRoles named;
   named.gyro1 = "c-gyro";
-  const ExportRoles mixed = assign_roles({"b-gyro"}, named, results);
-  EXPECT_EQ(mixed.gyro1, "c-gyro");
-  EXPECT_EQ(mixed.gyro2, "b-gyro");
-  EXPECT_FALSE(mixed.tape_zero);  // left to gyrod
+  named.azimuth = "e-azimuth";
+  EXPECT_EQ(export_request({"a-tape", "b-gyro"}, named, true), json({{"class", "EXPORT"},
+                                                                     {"ids", {"a-tape", "b-gyro"}},
+                                                                     {"gyro1", "c-gyro"},
+                                                                     {"azimuth", "e-azimuth"},
+                                                                     {"allow_mixed_scale", true}}));
+  EXPECT_EQ(export_request({}, {}, false), json({{"class", "EXPORT"}}));
 }
 
-TEST(ExportRolesTest, BadIdsAreNamed) {
-  const json results = results_fixture();
-  const auto message = [&](const std::vector<std::string>& ids, const ExportRoles& named) {
-    try {
-      (void)assign_roles(ids, named, results);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
-  EXPECT_THAT(message({"zz"}, {}), HasSubstr("zz: no such result"));
-  ExportRoles unknown;
-  unknown.tracking = "yy";
-  EXPECT_THAT(message({}, unknown), HasSubstr("yy: no such result"));
-  ExportRoles other;
-  other.tape_zero = "b-gyro";
-  EXPECT_THAT(message({"a-tape"}, other), HasSubstr("two results for tape-zero"));
-  json more = results;
-  more.push_back({{"id", "f-gyro"}, {"kind", "gyro"}, {"alpha_s", 306.9}});
-  try {
-    (void)assign_roles({"b-gyro", "c-gyro", "f-gyro"}, {}, more);
-    ADD_FAILURE() << "three settings accepted";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("more than two"));
-  }
+TEST(ExportRolesTest, TheReportSaysWhatWasMarkedPassedOverAndMissing) {
+  const json reply = {{"sources", {{"gyro1", "b-gyro"}, {"azimuth", "e-azimuth"}, {"tape_zero", "a-tape"}}},
+                      {"missing", {"w1k", "w2k"}},
+                      {"marked", {{"gyro1", "not converged (state estimating)"}}},
+                      {"skipped", {"d-track (tracking): no w1k"}},
+                      {"notes", {"results read with different [scale] settings (allowed)"}}};
+  const std::string text = export_report(reply);
+  EXPECT_THAT(text,
+              HasSubstr("  tape_zero a-tape\n  gyro1     b-gyro   MARKED: named despite the checks: not converged"));
+  EXPECT_THAT(text, HasSubstr("  azimuth   e-azimuth\n"));
+  EXPECT_THAT(text, HasSubstr("missing   w1k, w2k"));
+  EXPECT_THAT(text, HasSubstr("not used  d-track (tracking): no w1k (name it for its role"));
+  EXPECT_THAT(text, HasSubstr("note      results read with different [scale] settings"));
+  EXPECT_EQ(export_report(json::object()), "");
+}
+
+TEST(MeasurementText, ReadingsOfATrackingResult) {
+  json r = {{"readings", 16},
+            {"readings_rejected", 1},
+            {"w1k", 0.0133061},
+            {"w1k_sigma", 1.1e-5},
+            {"w1k_source", "readings"},
+            {"readings_mean", 307.0987},
+            {"readings_mean_sigma", 0.0023}};
+  const std::string text = readings_text(r);
+  EXPECT_THAT(text, HasSubstr("16 circle readings (1 left out as blunders): w1k 0.013306 ± 0.000011 rad/s"));
+  EXPECT_THAT(text, HasSubstr("tracking mean 307.0987 ± 0.0023 gon"));
+  EXPECT_EQ(metadata_text(r), "");  // a fitted w1k is not an entered one
+  json few = {{"readings", 6}, {"readings_reason", "6 readings, need at least 12"}};
+  EXPECT_EQ(readings_text(few), "6 circle readings: w1k not yet: 6 readings, need at least 12");
+  EXPECT_EQ(readings_text(json::object()), "no circle readings");
 }
 
 }  // namespace
