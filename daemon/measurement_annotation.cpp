@@ -73,7 +73,7 @@ std::string annotation_problem(const MeasurementInfo& info, const MeasurementMet
   for (std::size_t i = 1; i < times.size(); ++i) {
     if (times[i] - times[i - 1] < kSameMomentS) {
       return id + " already has a circle reading at t = " + std::to_string(times[i]) +
-             " s; one reading per moment (a correction: annotate with a note instead)";
+             " s; one reading per moment (were these readings imported before?)";
     }
   }
   return {};

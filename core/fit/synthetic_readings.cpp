@@ -20,7 +20,8 @@ std::vector<CircleReading> make_readings(const ReadingsSpec& spec) {
   const double step_s = spec.count > 1 ? spec.span_s / (spec.count - 1) : 0.0;
   double last_t_s = -1e300;
   for (int i = 0; i < spec.count; ++i) {
-    const double read_at_s = spec.start_s + i * step_s + spec.irregularity * step_s * uniform(random);
+    // Never before the measurement's first frame (t = 0).
+    const double read_at_s = std::max(0.0, spec.start_s + i * step_s + spec.irregularity * step_s * uniform(random));
     const double lag_s = std::max(0.0, spec.lag_mean_s + spec.lag_sigma_s * gauss(random));
     const double stamp_s = std::max(read_at_s + lag_s, last_t_s + 1e-3);
     double hz = true_reading_gon(spec, read_at_s) + spec.noise_gon * gauss(random);
