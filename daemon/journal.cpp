@@ -29,7 +29,7 @@ void write_metadata_line(JsonWriter& w, const MeasurementId& id, const Measureme
   w.begin_object();
   w.field("class", "META");
   w.field("id", id.view());
-  write_metadata_members(w, metadata);
+  write_metadata_members(w, metadata, true);
   w.end_object();
   w.end_line();
 }
@@ -278,7 +278,7 @@ void Journal::handle(const JournalOpen& e) {
   w.field("class", "JOURNAL");
   w.field("format", journal::kFormatVersion);
   w.field("release", kRelease);
-  write_info_members(w, e.info);
+  write_info_members(w, e.info, true);
   w.end_object();
   w.end_line();
   write_out(false);
