@@ -8,6 +8,8 @@ find_package(tomlplusplus REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(LIBGPIOD REQUIRED IMPORTED_TARGET libgpiod>=1.6 libgpiod<2)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+# gyroctl report: PDF, SVG and PNG pages and figures (cairo's own surfaces)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16 cairo-pdf cairo-svg cairo-png)
 
 find_path(READERWRITERQUEUE_INCLUDE_DIR readerwriterqueue/readerwritercircularbuffer.h REQUIRED)
 add_library(gyrod_ext_readerwriterqueue INTERFACE)

@@ -2,11 +2,14 @@
 add_library(gyrod_daemon STATIC
   daemon.cpp
   daemon_stats.cpp
+  fit_curve.cpp
   frame_recorder.cpp
   frame_ring.cpp
   gpiod_led_backend.cpp
   gyrod_main.cpp
+  history_ring.cpp
   journal.cpp
+  journal_part.cpp
   journal_reader.cpp
   journal_recovery.cpp
   json_writer.cpp
@@ -31,6 +34,7 @@ add_library(gyrod_daemon STATIC
   snapshot_writer.cpp
   socket_listener.cpp
   socket_server.cpp
+  socket_server_history.cpp
   state_directory.cpp
   systemd_notifier.cpp
   utc_time.cpp

@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "daemon/frame_recorder.hpp"
 #include "daemon/journal.hpp"
+#include "daemon/journal_format.hpp"
 #include "daemon/journal_recovery.hpp"
 #include "daemon/led_status.hpp"
 #include "daemon/log.hpp"
@@ -110,6 +111,8 @@ int Daemon::run_threads(int signal_fd) {
   } else {
     SiteInfo site{config.site.latitude_deg, config.scale.sign, config.site.reading_sigma_gon};
     SocketServerSettings settings{config.socket, site, pipeline_->describe_source()};
+    if (options_.journal)
+      settings.journal_directory = config.journal.directory + "/" + std::string(journal::kSubdirectory);
     if (const auto watchdog = notifier_.watchdog_interval()) {
       // The loop must turn at least once per watchdog check, idle or not.
       settings.idle_timeout = std::clamp(std::chrono::duration_cast<std::chrono::milliseconds>(*watchdog / 4),

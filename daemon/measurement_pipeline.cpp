@@ -172,6 +172,7 @@ void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord&
 
 void MeasurementPipeline::fill_fit(FrameRecord& record) const {
   record.fit = to_fit_fields(fitter_->estimate());
+  record.curve = fit_curve_of(fitter_->estimate());
 }
 
 void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {

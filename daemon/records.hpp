@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "config/config.hpp"
+#include "daemon/fit_curve.hpp"
 
 namespace gyrod::daemon {
 
@@ -73,6 +74,7 @@ struct FrameRecord {
   std::optional<std::int64_t> frames_lost;    ///< [frames_lost] lost so far in this measurement
   MeasurementId measurement;                  ///< [measurement] id of the running measurement; empty when idle
   FitFields fit;
+  FitCurve curve;  ///< the fit's full curve (not in FRAME): HISTORY draws it
 };
 static_assert(std::is_trivially_copyable_v<FrameRecord>, "FrameRecord travels through the handoff by copy");
 

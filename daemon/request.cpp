@@ -153,6 +153,35 @@ RecordRequest record_request(const json& j) {
   return r;
 }
 
+HistoryRequest history_request(const json& j) {
+  allow_only(j, "HISTORY", {"points"});
+  HistoryRequest h;
+  if (j.contains("points")) {
+    const json& n = j.at("points");
+    if (!n.is_number_integer() || n.get<std::int64_t>() < 1 || n.get<std::int64_t>() > kMaxHistoryPoints) {
+      throw Bad{"HISTORY: \"points\" must be an integer from 1 to " + std::to_string(kMaxHistoryPoints) + ", not " +
+                n.dump()};
+    }
+    h.points = n.get<std::int64_t>();
+  }
+  return h;
+}
+
+JournalRequest journal_request(const json& j) {
+  allow_only(j, "JOURNAL", {"id", "offset"});
+  auto id = id_field(j, "JOURNAL", "id");
+  if (!id) throw Bad{"JOURNAL: \"id\" is required (RESULTS lists the ids)"};
+  JournalRequest r{*id, 0};
+  if (j.contains("offset")) {
+    const json& n = j.at("offset");
+    if (!n.is_number_integer() || n.get<std::int64_t>() < 0) {
+      throw Bad{"JOURNAL: \"offset\" must be a byte offset >= 0 (the last reply's next_offset), not " + n.dump()};
+    }
+    r.offset = n.get<std::uint64_t>();
+  }
+  return r;
+}
+
 RequestBody body_of(const json& j, const std::string& cls) {
   if (cls == "VERSION") {
     allow_only(j, cls, {});
@@ -220,12 +249,15 @@ RequestBody body_of(const json& j, const std::string& cls) {
     return e;
   }
   if (cls == "RECORD") return record_request(j);
+  if (cls == "HISTORY") return history_request(j);
+  if (cls == "JOURNAL") return journal_request(j);
   if (cls == "SNAPSHOT") {
     allow_only(j, cls, {"file"});
     return SnapshotRequest{file_name(j, cls)};
   }
   throw Bad{"unknown class \"" + cls +
-            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS, EXPORT, RECORD and SNAPSHOT"};
+            "\"; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, RESULTS, EXPORT, RECORD, SNAPSHOT, "
+            "HISTORY and JOURNAL"};
 }
 
 }  // namespace

@@ -52,13 +52,24 @@ struct RecordRequest {
   std::optional<MeasurementKind> start;  ///< begin a measurement of this kind with the first recorded frame
   MeasurementMetadata metadata;          ///< for that measurement
 };
+/// The running (or last) measurement's positions in time bins and the current fitted
+/// curve (docs/protocol.md, HISTORY): at most `points` bins.
+struct HistoryRequest {
+  std::optional<std::int64_t> points;
+};
+/// A part of a result's journal file from byte `offset` (docs/protocol.md, JOURNAL).
+struct JournalRequest {
+  std::string id;
+  std::uint64_t offset = 0;
+};
 /// Writes the next frame as a PGM into STATE/snapshots (docs/protocol.md, SNAPSHOT).
 struct SnapshotRequest {
   std::string file;  ///< a plain file name; empty: one from the UTC time
 };
 
-using RequestBody = std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
-                                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest>;
+using RequestBody =
+    std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
+                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, HistoryRequest, JournalRequest>;
 
 struct Request {
   std::string tag;  ///< echoed in the direct reply, so a client can match replies to requests
@@ -72,6 +83,7 @@ struct RequestError {
 
 inline constexpr std::size_t kMaxNoteBytes = 1024;
 inline constexpr std::size_t kMaxTagBytes = 64;
+inline constexpr std::int64_t kMaxHistoryPoints = 1024;
 
 [[nodiscard]] std::variant<Request, RequestError> parse_request(std::string_view line);
 

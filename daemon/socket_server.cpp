@@ -84,6 +84,10 @@ void SocketServer::request_stop() {
   [[maybe_unused]] const ssize_t n = ::write(stop_fd_.get(), &one, sizeof one);
 }
 
+std::size_t SocketServer::buffer_capacity(const Client& c) {
+  return c.out.capacity();
+}
+
 SocketServer::Client* SocketServer::find(ClientId id) {
   const auto it = clients_.find(id);
   return it == clients_.end() ? nullptr : it->second.get();
@@ -271,6 +275,10 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
           reply_results(c, body, tag);
         } else if constexpr (std::is_same_v<T, ExportRequest>) {
           reply_export(c, body, tag);
+        } else if constexpr (std::is_same_v<T, HistoryRequest>) {
+          reply_history(c, body, tag);
+        } else if constexpr (std::is_same_v<T, JournalRequest>) {
+          reply_journal(c, body, tag);
         } else if constexpr (std::is_same_v<T, AnnotateRequest>) {
           const bool known = (running_ && running_->id.view() == body.id) ||
                              std::any_of(results_.begin(), results_.end(),
@@ -390,6 +398,7 @@ void SocketServer::handle_events() {
 
 void SocketServer::handle(const FrameEvent& e) {
   latest_ = e.frame;
+  if (e.frame.t_s && e.frame.position_incr) history_.add(*e.frame.t_s, *e.frame.position_incr);
   writer_.clear();
   write_frame(writer_, e.frame);
   for (auto& [id, c] : clients_) {
@@ -411,6 +420,8 @@ void SocketServer::broadcast_to_watchers(std::string_view line, ClientId request
 void SocketServer::handle(const MeasurementStarted& e) {
   running_ = e.info;
   latest_.reset();
+  history_.clear();
+  history_of_ = e.info;
   writer_.clear();
   write_measurement_event(writer_, "started", e.info);
   scratch_.clear();

@@ -27,6 +27,7 @@
 #include "daemon/daemon_stats.hpp"
 #include "daemon/events.hpp"
 #include "daemon/handoff.hpp"
+#include "daemon/history_ring.hpp"
 #include "daemon/json_writer.hpp"
 #include "daemon/measurement_set.hpp"
 #include "daemon/socket_listener.hpp"
@@ -36,7 +37,8 @@ namespace gyrod::daemon {
 struct SocketServerSettings {
   config::SocketConfig socket;
   SiteInfo site;
-  std::string source;  ///< the source as STATUS names it
+  std::string source;                  ///< the source as STATUS names it
+  std::string journal_directory = {};  ///< STATE/journal, for JOURNAL; empty: no journal
   /// Longest sleep of the event loop (stall checks; the watchdog sees the loop turn).
   std::chrono::milliseconds idle_timeout{500};
 };
@@ -74,6 +76,10 @@ class SocketServer {
   void reply_status(Client& c, const std::string& tag);
   void reply_results(Client& c, const ResultsRequest& r, const std::string& tag);
   void reply_export(Client& c, const ExportRequest& r, const std::string& tag);
+  // HISTORY and JOURNAL (socket_server_history.cpp).
+  void reply_history(Client& c, const HistoryRequest& r, const std::string& tag);
+  void reply_journal(Client& c, const JournalRequest& r, const std::string& tag);
+  [[nodiscard]] static std::size_t buffer_capacity(const Client& c);
   void forward(Client& c, Command command);
   void reply_error(Client& c, std::string_view message, std::string_view tag);
 
@@ -106,6 +112,8 @@ class SocketServer {
   std::vector<SummaryRecord> results_;
   std::optional<MeasurementInfo> running_;
   std::optional<FrameRecord> latest_;
+  HistoryRing history_;  ///< the running (or last) measurement's positions
+  std::optional<MeasurementInfo> history_of_;
   std::chrono::steady_clock::time_point started_;
 
   JsonWriter writer_;   ///< the record being fanned out

@@ -83,3 +83,10 @@ gyrod_add_gtest(daemon_pipeline_allocation_test
 gyrod_add_gtest(daemon_pipeline_settings_test
   SOURCES pipeline_settings_test.cpp
   LIBS gyrod_daemon)
+
+# HISTORY and JOURNAL (issue 13): the history ring, and both requests through the
+# socket server; the counting allocator proves frames cost the history no allocation.
+gyrod_add_gtest(daemon_history_test
+  SOURCES history_ring_test.cpp socket_history_test.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
+  LABELS threads)

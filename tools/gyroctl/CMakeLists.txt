@@ -31,17 +31,44 @@ gyrod_target_defaults(gyroctl_client)
 target_link_libraries(gyroctl_client
   PUBLIC gyrod_core gyrod_capture gyrod_daemon nlohmann_json::nlohmann_json CLI11::CLI11)
 
+# gyroctl report: the measurement protocol drawn with cairo (issue 13). One file per
+# responsibility: the journal's data, where it comes from, the analysis, the page
+# machinery, each plot kind, the pages of a measurement and of a set, the outputs.
+add_library(gyroctl_report STATIC
+  report/cairo_handles.cpp
+  report/journal_source.cpp
+  report/measurement_analysis.cpp
+  report/measurement_facts.cpp
+  report/measurement_journal.cpp
+  report/measurement_pages.cpp
+  report/overtone_plot.cpp
+  report/page_style.cpp
+  report/plot_frame.cpp
+  report/report_document.cpp
+  report/residual_plot.cpp
+  report/running_mean_plot.cpp
+  report/set_pages.cpp
+  report/spectrum_plot.cpp
+  report/swing_plot.cpp
+  report/table_drawing.cpp
+  report/thumbnail_plot.cpp
+)
+gyrod_target_defaults(gyroctl_report)
+target_link_libraries(gyroctl_report PUBLIC gyroctl_client gyroctl_north gyrod_core PkgConfig::CAIRO)
+
 add_executable(gyroctl
   main.cpp
   calibrate_scale_command.cpp
   export_command.cpp
   north_command.cpp
   record_command.cpp
+  report_command.cpp
   results_command.cpp
   start_command.cpp
   status_command.cpp
   stop_command.cpp
+  wait_converged_command.cpp
   watch_command.cpp
 )
 gyrod_target_defaults(gyroctl)
-target_link_libraries(gyroctl PRIVATE gyroctl_north gyroctl_client CLI11::CLI11)
+target_link_libraries(gyroctl PRIVATE gyroctl_north gyroctl_client gyroctl_report CLI11::CLI11)

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
       "  gyroctl north set.json           calibration constants, gyro north and azimuth with sigmas\n"
       "  gyroctl record check.gyrodrec --seconds 60   record the camera's frames for a replay\n"
       "  gyroctl calibrate-scale --live   propose the [scale] config from the current frame\n"
+      "  gyroctl report ID -o ID.pdf      the measurement protocol: plots, parameters, metadata (PDF)\n"
+      "  gyroctl wait-converged --timeout 900   for scripts: exit 0 once \"you may stop\"\n"
       "  gyroctl <subcommand> --help      what a subcommand does and takes, with examples\n"
       "gyrod's socket: --socket PATH on each subcommand, or $GYROD_SOCKET (default /run/gyrod/gyrod.sock).\n"
       "Exit status: 0 done, 1 gyrod refused or cannot be reached, 2 bad arguments or input. docs/gyroctl.md"};
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
   gyrod::tools::gyroctl::add_north_command(app);
   gyrod::tools::gyroctl::add_record_command(app);
   gyrod::tools::gyroctl::add_calibrate_scale_command(app);
+  gyrod::tools::gyroctl::add_report_command(app);
+  gyrod::tools::gyroctl::add_wait_converged_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

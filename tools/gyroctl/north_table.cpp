@@ -55,17 +55,6 @@ std::string format(const char* pattern, Args... args) {
   return buffer.data();
 }
 
-// Enough decimals that the last digit is about a hundredth of the sigma.
-std::string value_text(double value, double sigma) {
-  if (!(sigma > 0.0)) return format("%.10g", value);
-  const int decimals = std::clamp(2 - static_cast<int>(std::floor(std::log10(sigma))), 0, 12);
-  return format("%.*f", decimals, value);
-}
-
-std::string sigma_text(double sigma) {
-  return format("%.2e", sigma);
-}
-
 std::string unit_text(std::string_view unit) {
   return unit.empty() ? std::string("1") : std::string(unit);
 }
@@ -94,46 +83,58 @@ void add_rows(std::string& out, const NorthResult& result, const auto& labels) {
   for (const Label& label : labels) {
     const OutputEstimate* o = result.find(label.id);
     if (o == nullptr) continue;
-    const std::string mc = o->monte_carlo ? sigma_text(o->monte_carlo->sigma) : std::string("-");
+    const std::string mc = o->monte_carlo ? north_sigma_text(o->monte_carlo->sigma) : std::string("-");
     std::string row = format("  %-34s %-9s %16s  %9s  %9s  %s", std::string(label.text).c_str(),
-                             unit_text(label.unit).c_str(), value_text(o->value, o->sigma).c_str(),
-                             sigma_text(o->sigma).c_str(), mc.c_str(), equation_text(result, label).c_str());
+                             unit_text(label.unit).c_str(), north_value_text(o->value, o->sigma).c_str(),
+                             north_sigma_text(o->sigma).c_str(), mc.c_str(), equation_text(result, label).c_str());
     row.erase(row.find_last_not_of(' ') + 1);
     out += row + "\n";
   }
-}
-
-std::string share_text(double contribution, double sigma) {
-  if (!(sigma > 0.0)) return "-";
-  const double share = 100.0 * contribution * contribution / (sigma * sigma);
-  if (share == 0.0) return "0 %";
-  return share < 0.1 ? std::string("<0.1 %") : format("%.1f %%", share);
 }
 
 void add_budget(std::string& out, const NorthResult& result, const NorthInputs& inputs, const Label& label) {
   const OutputEstimate* o = result.find(label.id);
   if (o == nullptr) return;
   const std::string symbol(label.text.substr(0, label.text.find(' ')));
-  out += "\nBudget of s_" + symbol + " = " + sigma_text(o->sigma) + " " + unit_text(label.unit) +
+  out += "\nBudget of s_" + symbol + " = " + north_sigma_text(o->sigma) + " " + unit_text(label.unit) +
          ", largest first (share of s_" + symbol + "^2)\n";
   out += format("  %-24s %-30s %12s  %-18s %7s\n", "input", "value +- sigma", "derivative", "contribution", "share");
   for (const auto& c : o->budget) {
     const auto& q = inputs.at(c.input);
     const std::string_view unit = core::north::input_unit(c.input);
-    const std::string given =
-        value_text(q.value, q.sigma) + " +- " + format("%.2g", q.sigma) + (unit.empty() ? "" : " ") + std::string(unit);
+    const std::string given = north_value_text(q.value, q.sigma) + " +- " + format("%.2g", q.sigma) +
+                              (unit.empty() ? "" : " ") + std::string(unit);
     out += format("  %-24s %-30s %+12.4g  %9.2e %-8s %7s\n", std::string(core::north::input_name(c.input)).c_str(),
                   given.c_str(), c.derivative, c.contribution, unit_text(label.unit).c_str(),
-                  share_text(c.contribution, o->sigma).c_str());
+                  north_share_text(c.contribution, o->sigma).c_str());
   }
 }
 
 }  // namespace
 
+// Enough decimals that the last digit is about a hundredth of the sigma.
+std::string north_value_text(double value, double sigma) {
+  if (!(sigma > 0.0)) return format("%.10g", value);
+  const int decimals = std::clamp(2 - static_cast<int>(std::floor(std::log10(sigma))), 0, 12);
+  return format("%.*f", decimals, value);
+}
+
+std::string north_sigma_text(double sigma) {
+  return format("%.2e", sigma);
+}
+
+std::string north_share_text(double contribution, double sigma) {
+  if (!(sigma > 0.0)) return "-";
+  const double share = 100.0 * contribution * contribution / (sigma * sigma);
+  if (share == 0.0) return "0 %";
+  return share < 0.1 ? std::string("<0.1 %") : format("%.1f %%", share);
+}
+
 std::string north_result_table(const NorthResult& result, const NorthInputs& inputs) {
   std::string out;
   const auto& lat = inputs.at(InputId::latitude_deg);
-  out += format("latitude %s deg, scale sign %+d\n", value_text(lat.value, lat.sigma).c_str(), *inputs.scale_sign);
+  out +=
+      format("latitude %s deg, scale sign %+d\n", north_value_text(lat.value, lat.sigma).c_str(), *inputs.scale_sign);
   out += "1 + kT/kK: " + kt_kk_source_text(result.plan) + "\n";
   out += "C:         " + c_source_text(result.plan) + "\n";
   if (const auto text = parameter_set_source_text(result.plan); !text.empty()) out += "c1..c4:    " + text + "\n";

@@ -27,5 +27,9 @@ void add_export_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 /// `gyroctl calibrate-scale [IMAGE | --live]`: proposes the [scale] config.
 void add_calibrate_scale_command(CLI::App& app);
+/// `gyroctl report ID... -o FILE.pdf | --set SET.json`: the measurement protocol (issue 13).
+void add_report_command(CLI::App& app);
+/// `gyroctl wait-converged [--timeout S]`: exit 0 when the running measurement converged.
+void add_wait_converged_command(CLI::App& app);
 
 }  // namespace gyrod::tools::gyroctl

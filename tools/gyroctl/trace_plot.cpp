@@ -1,6 +1,7 @@
 #include "tools/gyroctl/trace_plot.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,8 +15,25 @@ void TracePlot::add(double t_s, double position_incr) {
   while (!points_.empty() && points_.front().t_s < t_s - max_window_s_) points_.pop_front();
 }
 
-std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
-                                           std::optional<double> mean_incr) const {
+void TracePlot::add_range(double t_s, double min_incr, double max_incr) {
+  add(t_s, min_incr);
+  if (max_incr != min_incr) add(t_s, max_incr);
+}
+
+std::string TracePlot::time_label(double t_s, bool signed_text) {
+  const bool negative = t_s < 0;
+  const auto s = static_cast<long>(std::lround(std::abs(t_s)));
+  char text[32];
+  if (s >= 60) {
+    std::snprintf(text, sizeof text, "%s%ld:%02ld", negative ? "-" : (signed_text ? "+" : ""), s / 60, s % 60);
+  } else {
+    std::snprintf(text, sizeof text, "%s%lds", negative ? "-" : (signed_text && s > 0 ? "+" : ""), s);
+  }
+  return text;
+}
+
+std::vector<std::string> TracePlot::render(int width, int rows, double window_s, std::optional<double> mean_incr,
+                                           const Style& style) const {
   std::vector<std::string> out;
   if (points_.empty() || rows < 2) return out;
   constexpr int kLabel = 9;  // "+12.345 |"
@@ -53,6 +71,13 @@ std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
     bin_lo[static_cast<std::size_t>(c)] = std::min(bin_lo[static_cast<std::size_t>(c)], p.position_incr);
     bin_hi[static_cast<std::size_t>(c)] = std::max(bin_hi[static_cast<std::size_t>(c)], p.position_incr);
   }
+  if (style.curve) {  // the fit under the samples: '.' where no sample is drawn
+    for (int c = 0; c < columns; ++c) {
+      const double u = style.curve(t_begin + (c + 0.5) * window_s / columns);
+      if (!std::isfinite(u) || u < lo || u > hi) continue;
+      grid[static_cast<std::size_t>(row_of(u))][static_cast<std::size_t>(c)] = '.';
+    }
+  }
   for (int c = 0; c < columns; ++c) {
     if (!(bin_hi[static_cast<std::size_t>(c)] >= bin_lo[static_cast<std::size_t>(c)])) continue;
     const int top = row_of(bin_hi[static_cast<std::size_t>(c)]);
@@ -67,6 +92,33 @@ std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
     char prefix[40];
     std::snprintf(prefix, sizeof prefix, "%8s |", label);
     out.push_back(prefix + grid[static_cast<std::size_t>(r)]);
+  }
+  if (style.time_axis) {
+    // Ticks at round times, at least 8 columns apart so that their labels fit.
+    constexpr std::array<double, 12> kSteps = {5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600, 7200};
+    double step = kSteps.back();
+    for (const double s : kSteps) {
+      if (s / window_s * columns >= 8.0) {
+        step = s;
+        break;
+      }
+    }
+    const double origin = style.relative_time ? t_end : 0.0;
+    std::string axis(static_cast<std::size_t>(columns), '-');
+    std::string labels(static_cast<std::size_t>(columns) + 8, ' ');
+    for (double t = std::ceil((t_begin - origin) / step) * step; t <= t_end - origin + 1e-9; t += step) {
+      const int c =
+          std::clamp(static_cast<int>(std::floor((t + origin - t_begin) / window_s * columns)), 0, columns - 1);
+      axis[static_cast<std::size_t>(c)] = '+';
+      const std::string label = time_label(t, false);
+      if (static_cast<std::size_t>(c) + label.size() <= labels.size())
+        labels.replace(static_cast<std::size_t>(c), label.size(), label);
+    }
+    while (!labels.empty() && labels.back() == ' ') labels.pop_back();
+    out.push_back(std::string(9, ' ') + "+" + axis);
+    std::string unit = style.relative_time ? "  (min:s ago)" : "  (t, min:s)";
+    out.push_back(std::string(10, ' ') + labels.substr(0, static_cast<std::size_t>(std::max(0, width - 10))));
+    if (static_cast<int>(out.back().size() + unit.size()) <= width) out.back() += unit;
   }
   return out;
 }

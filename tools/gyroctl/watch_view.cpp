@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "tools/gyroctl/record_fields.hpp"
 #include "tools/gyroctl/text_format.hpp"
@@ -36,10 +37,10 @@ std::string painted(const std::string& line, const char* code, const ScreenStyle
   return style.color ? code + clipped + kReset : clipped;
 }
 
-std::string position_text(const json& f) {
+std::string position_text(const json& f, bool with_px = true) {
   if (const auto p = number(f, "position")) {
     std::string s = value_sigma(*p, number(f, "position_sigma"), 4, true) + " incr";
-    if (const auto px = number(f, "position_px")) s += "   (" + fixed(*px, 2) + " px)";
+    if (const auto px = number(f, "position_px"); px && with_px) s += "   (" + fixed(*px, 2) + " px)";
     return s;
   }
   const std::string reason = text(f, "reason");
@@ -52,15 +53,24 @@ std::string mean_text(const json& f) {
   return value_sigma(*mean, number(f, "mean_sigma"), 5, true) + " incr";
 }
 
-std::string frequency_text(const json& f) {
+std::string omega_text(const json& f) {
   const auto omega = number(f, "omega");
   if (!omega || *omega <= 0) return "-";
-  std::string s = value_sigma(*omega, number(f, "omega_sigma"), 7) + " rad/s";
+  return value_sigma(*omega, number(f, "omega_sigma"), 7) + " rad/s";
+}
+
+std::string period_text(const json& f) {
+  const auto omega = number(f, "omega");
+  if (!omega || *omega <= 0) return "-";
   const double period = period_s(*omega);
   std::optional<double> period_sigma;
   if (const auto os = number(f, "omega_sigma")) period_sigma = period * *os / *omega;
-  s += "   period " + value_sigma(period, period_sigma, 2) + " s";
-  return s;
+  return value_sigma(period, period_sigma, 2) + " s";
+}
+
+std::string frequency_text(const json& f) {
+  if (omega_text(f) == "-") return "-";
+  return omega_text(f) + "   period " + period_text(f);
 }
 
 std::string time_to_target_text(const json& f) {
@@ -73,8 +83,35 @@ std::string time_to_target_text(const json& f) {
 
 }  // namespace
 
+double curve_at(const json& m, double t_s) {
+  const auto b = number(m, "mean");
+  const auto a = number(m, "amplitude");
+  const auto lam = number(m, "damping");
+  const auto w = number(m, "omega");
+  const auto phi = number(m, "phase");
+  if (!b || !a || !lam || !w || !phi) return std::nan("");
+  return *b + number(m, "drift").value_or(0.0) * t_s + *a * std::exp(*lam * t_s) * std::cos(*w * t_s + *phi);
+}
+
 void WatchModel::take(const json& record, double now_s) {
   const std::string cls = text(record, "class");
+  if (cls == "HISTORY") {
+    if (record.value("running", false)) {
+      const json& t = record.value("t", json::array());
+      const json& lo = record.value("min", json::array());
+      const json& hi = record.value("max", json::array());
+      if (t.is_array() && lo.is_array() && hi.is_array() && t.size() == lo.size() && t.size() == hi.size()) {
+        trace.clear();
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          if (t[i].is_number() && lo[i].is_number() && hi[i].is_number()) {
+            trace.add_range(t[i].get<double>(), lo[i].get<double>(), hi[i].get<double>());
+          }
+        }
+      }
+      if (record.contains("model") && record.at("model").is_object()) curve = record.at("model");
+    }
+    return;
+  }
   if (cls == "FRAME") {
     if (const auto t = number(record, "t")) {
       if (const auto p = number(record, "position")) trace.add(*t, *p);
@@ -87,12 +124,14 @@ void WatchModel::take(const json& record, double now_s) {
     if (text(record, "event") == "started") {
       running = record;
       trace.clear();
+      curve.reset();
     } else if (running && text(record, "id") == text(*running, "id")) {
       running = record;
     }
   } else if (cls == "SUMMARY") {
     summary = record;
     running.reset();
+    curve.reset();
   } else if (cls == "DROPPED") {
     if (const auto n = number(record, "records")) records_dropped += static_cast<std::int64_t>(*n);
   }
@@ -118,21 +157,36 @@ std::vector<std::string> render_watch_screen(const WatchModel& m, const ScreenSt
     lines.push_back(painted(words, kBold, style));
   }
   add("");
-  const std::string position = "  position      " + position_text(f);
+  // Below 60 columns (a phone held upright) the labels shrink and long values get their
+  // own lines; the numbers stay the same.
+  const bool narrow = style.width < 60;
+  const auto label = [narrow](const char* wide, const char* small) { return std::string(narrow ? small : wide); };
+  const std::string position = label("  position      ", " pos   ") + position_text(f, !narrow);
   lines.push_back(f.contains("position") ? clip(position, style.width) : painted(position, kRed, style));
-  add("  mean          " + mean_text(f));
-  add("  frequency     " + frequency_text(f));
-  add("  time to σ     " + time_to_target_text(f));
-  std::string meas = "  measurement   ";
-  if (f.contains("measurement")) {
-    meas += text(f, "measurement");
-    if (m.running) meas += "  " + text(*m.running, "kind");
-    if (const auto t = number(f, "t")) meas += "   t " + duration_text(*t);
-    if (const auto lost = number(f, "frames_lost")) meas += "   frames lost " + fixed(*lost, 0);
+  add(label("  mean          ", " mean  ") + mean_text(f));
+  if (narrow) {
+    add(" T     " + period_text(f));
+    add(" ω     " + omega_text(f));
   } else {
-    meas += "none  (gyroctl start gyro --alpha-s GON)";
+    add("  frequency     " + frequency_text(f));
   }
-  add(meas);
+  add(label("  time to σ     ", " to σ  ") + time_to_target_text(f));
+  if (f.contains("measurement")) {
+    std::string meas = label("  measurement   ", " ") + text(f, "measurement");
+    if (m.running && !narrow) meas += "  " + text(*m.running, "kind");
+    std::string when;
+    if (const auto t = number(f, "t")) when += "t " + duration_text(*t);
+    if (const auto lost = number(f, "frames_lost"))
+      when += (when.empty() ? "" : "   ") + std::string("frames lost ") + fixed(*lost, 0);
+    if (narrow) {
+      add(meas);
+      if (!when.empty()) add(" " + when);
+    } else {
+      add(meas + (when.empty() ? "" : "   " + when));
+    }
+  } else {
+    add(label("  measurement   none  (gyroctl start gyro --alpha-s GON)", " no measurement (gyroctl start)"));
+  }
   if (const auto shift = number(f, "camera_shift_px"); shift && std::abs(*shift) > 0.3) {
     lines.push_back(painted("  camera moved by " + fixed(*shift, 2) +
                                 " px on the display since the start: check the mount, then recalibrate",
@@ -147,16 +201,30 @@ std::vector<std::string> render_watch_screen(const WatchModel& m, const ScreenSt
   if (m.records_dropped > 0) {
     add("  (" + std::to_string(m.records_dropped) + " records did not reach this terminal in time)");
   }
-  // The trace takes what is left of the screen, 3 to 8 rows.
-  const int rows = std::min(8, style.height - static_cast<int>(lines.size()) - 3);
+  // The trace takes what is left of the screen, 3 to 8 rows (and 2 for its time axis).
+  const int rows = std::min(8, style.height - static_cast<int>(lines.size()) - 5);
   if (rows >= 3 && !m.trace.empty()) {
     double window_s = 120.0;
     if (const auto omega = number(f, "omega"); omega && *omega > 0) {
       window_s = std::clamp(1.25 * period_s(*omega), 20.0, 900.0);
     }
     add("");
-    add("  trace of the last " + duration_text(window_s) + " (incr; - - the mean)");
-    for (auto& line : m.trace.render(style.width - 2, rows, window_s, number(f, "mean"))) add("  " + line);
+    const bool with_curve = m.curve.has_value() && f.contains("t");
+    add(narrow ? " last " + duration_text(window_s) + " (incr)" + (with_curve ? " . fit" : "")
+               : "  trace of the last " + duration_text(window_s) + " (incr; - - the mean" +
+                     (with_curve ? "; . the fit" : "") + ")");
+    TracePlot::Style trace_style;
+    trace_style.time_axis = true;
+    trace_style.relative_time = !f.contains("t");
+    if (with_curve) {
+      const json model = *m.curve;
+      trace_style.curve = [model](double t) { return curve_at(model, t); };
+    }
+    const std::string indent = narrow ? "" : "  ";
+    for (auto& line : m.trace.render(style.width - static_cast<int>(indent.size()), rows, window_s, number(f, "mean"),
+                                     trace_style)) {
+      add(indent + line);
+    }
   }
   return lines;
 }

@@ -1,9 +1,10 @@
 #pragma once
 // What `gyroctl watch` shows: a model fed with gyrod's records (FRAME, MEASUREMENT,
-// SUMMARY, DROPPED) and two renderings of it: the full screen a surveyor reads at a
-// glance (state in words first, position, mean ± σ, frequency and period, time to the
-// target σ, frames lost, a trace of the swing), and one line per record for a dumb
-// terminal, a log or a script (--lines). Pure functions of the model: testable.
+// SUMMARY, DROPPED, HISTORY) and two renderings of it: the full screen a surveyor reads
+// at a glance (state in words first, position, mean ± σ, frequency and period, time to
+// the target σ, frames lost, a trace of the swing with its fitted curve and a time
+// axis; below 60 columns a narrow layout for a phone), and one line per record for a
+// dumb terminal, a log or a script (--lines). Pure functions of the model: testable.
 
 #include <cstdint>
 #include <optional>
@@ -23,11 +24,16 @@ struct WatchModel {
   std::optional<nlohmann::json> summary;  ///< the last SUMMARY
   std::int64_t records_dropped = 0;       ///< DROPPED: records gyrod could not send us
   TracePlot trace;
-  double idle_clock_s = 0.0;  ///< time base for frames without `t` (no measurement): the caller's clock
+  std::optional<nlohmann::json> curve;  ///< HISTORY `model` of the running measurement: the fitted curve
+  double idle_clock_s = 0.0;            ///< time base for frames without `t` (no measurement): the caller's clock
 
   /// Takes one record; `now_s` is the caller's monotonic clock (for frames without `t`).
+  /// A HISTORY record replaces the trace with gyrod's own history of the measurement.
   void take(const nlohmann::json& record, double now_s);
 };
+
+/// The fitted main term b + d t + A e^{lam t} cos(w t + phi) of a HISTORY `model`.
+[[nodiscard]] double curve_at(const nlohmann::json& model, double t_s);
 
 struct ScreenStyle {
   int width = 80;

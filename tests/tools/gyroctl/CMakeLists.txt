@@ -6,3 +6,14 @@ add_test(NAME tools.gyroctl_cli
 set_tests_properties(tools.gyroctl_cli PROPERTIES LABELS "tools" TIMEOUT 300)
 
 gyrod_add_gtest(tools_gyroctl_text_test SOURCES gyroctl_text_test.cpp LIBS gyroctl_client)
+
+# gyroctl report (issue 13): journals read back, the refit, every plot kind drawing into
+# its area, the pages' numbers, the PDF/SVG/PNG outputs of a measurement and of a set.
+gyrod_add_gtest(tools_gyroctl_report_test SOURCES report_test.cpp LIBS gyroctl_report)
+target_compile_definitions(tools_gyroctl_report_test PRIVATE GYROD_SOURCE_DIR="${GYROD_SOURCE_DIR}")
+
+# gyroctl report, watch --json and wait-converged against the shipped gyrod (issue 13).
+add_test(NAME tools.gyroctl_report
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gyroctl_report_test.py
+          $<TARGET_FILE:gyroctl> $<TARGET_FILE:gyrod> ${GYROD_SOURCE_DIR})
+set_tests_properties(tools.gyroctl_report PROPERTIES LABELS "tools" TIMEOUT 300)
