@@ -61,7 +61,7 @@ class SocketHistoryTest : public ::testing::Test {
 TEST_F(SocketHistoryTest, ALateClientGetsTheSwingSoFarAndTheFittedCurve) {
   start();
   const MeasurementInfo m = info("20261213-184237-gyro");
-  publish(MeasurementStarted{m});
+  publish(MeasurementStarted{m, 0, ""});
   FitCurve curve;
   curve.valid = true;
   curve.mean_incr = 0.08;
@@ -112,7 +112,7 @@ TEST_F(SocketHistoryTest, ALateClientGetsTheSwingSoFarAndTheFittedCurve) {
 
 TEST_F(SocketHistoryTest, FramesCostTheServerNoAllocationForTheHistory) {
   start();
-  publish(MeasurementStarted{info("20261213-184237-gyro")});
+  publish(MeasurementStarted{info("20261213-184237-gyro"), 0, ""});
   TestClient c(dir_ / "gyrod.sock");
   c.send_line(R"({"class":"STATUS"})");
   ASSERT_TRUE(c.read_until("STATUS"));

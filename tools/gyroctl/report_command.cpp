@@ -1,6 +1,7 @@
 // gyroctl report ID... -o FILE.pdf | --set SET.json: the measurement protocol to look at
 // and file (issue 13), drawn with cairo from the journal: offline from a journal
 // directory (--journal DIR: no gyrod needed) or through gyrod (the JOURNAL request).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -122,9 +123,13 @@ int run_report(const ReportOptions& o) {
       std::cerr << "gyroctl report: " << role << ": " << why << " (the set's page says so)\n";
     }
     if (!o.set_only) {
+      std::vector<std::string> added;  // a result in two roles gets its pages once
       for (const std::string& role : report::set_roles()) {
         const auto found = s->measurements.find(role);
-        if (found != s->measurements.end()) report::add_measurement_pages(document, found->second);
+        if (found == s->measurements.end()) continue;
+        if (std::find(added.begin(), added.end(), found->second->journal.id) != added.end()) continue;
+        added.push_back(found->second->journal.id);
+        report::add_measurement_pages(document, found->second);
       }
     }
   }

@@ -14,6 +14,7 @@ usage: gyroctl_report_test.py GYROCTL GYROD SOURCE_DIR
 """
 import json
 import os
+import re
 import shutil
 import signal
 import struct
@@ -186,7 +187,7 @@ try:
             check(cell and cell in text, f"{os.path.basename(pdf)}: {name} {cell!r} as results shows it is not in the text")
         check("setting 1" in text, f"{os.path.basename(pdf)}: the note is not in the text")
         pages = subprocess.run(["pdfinfo", pdf], capture_output=True, text=True).stdout
-        check("Pages:          2" in pages, f"{os.path.basename(pdf)}: not 2 pages: {pages}")
+        check(re.search(r"^Pages:\s+2$", pages, re.M), f"{os.path.basename(pdf)}: not 2 pages: {pages}")
         raster = os.path.join(tmp, os.path.basename(pdf) + "-page")
         subprocess.run(["pdftoppm", "-r", "40", pdf, raster], check=True)
         shots = sorted(p for p in os.listdir(tmp) if p.startswith(os.path.basename(raster)))
@@ -229,7 +230,7 @@ try:
     for what in [w_value, w_sigma, "135.23363", mid, "0.58512", "alpha_s1", "49.8 %"]:
         check(what in text, f"set report: {what!r} not in its text")
     pages = subprocess.run(["pdfinfo", set_pdf], capture_output=True, text=True).stdout
-    check("Pages:          4" in pages, f"set report: not 2 set pages + 2 of the measurement: {pages}")
+    check(re.search(r"^Pages:\s+4$", pages, re.M), f"set report: not 2 set pages + 2 of the measurement: {pages}")
 finally:
     if daemon is not None:
         daemon.send_signal(signal.SIGTERM)

@@ -28,9 +28,9 @@ struct PlotKind {
 };
 
 // Sizes on the page (and of the figure files).
-constexpr PlotKind kSwing{"swing", draw_swing_plot, kContentWidth, 205};
-constexpr PlotKind kResiduals{"residuals", draw_residual_plot, kContentWidth, 150};
-constexpr PlotKind kRunningMean{"running-mean", draw_running_mean_plot, kContentWidth, 175};
+constexpr PlotKind kSwing{"swing", draw_swing_plot, kContentWidth, 225};
+constexpr PlotKind kResiduals{"residuals", draw_residual_plot, kContentWidth, 165};
+constexpr PlotKind kRunningMean{"running-mean", draw_running_mean_plot, kContentWidth, 190};
 constexpr PlotKind kOvertone{"overtone", draw_overtone_plot, (kContentWidth - kGap) / 2, 165};
 constexpr PlotKind kSpectrum{"spectrum", draw_spectrum_plot, (kContentWidth - kGap) / 2, 165};
 

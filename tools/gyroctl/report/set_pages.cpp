@@ -27,19 +27,20 @@ struct OutputLabel {
   OutputId id;
   const char* text;
   const char* unit;
+  const char* symbol;  ///< for "s_W"
 };
 
 constexpr std::array kOutputs{
-    OutputLabel{OutputId::one_plus_kt_kk, "1 + kT/kK", "1"},
-    OutputLabel{OutputId::c_gon_per_incr, "C  scale factor", "gon/incr"},
-    OutputLabel{OutputId::c_star_gon_per_incr, "C* = (1 + kT/kK) C", "gon/incr"},
-    OutputLabel{OutputId::dwe0_gon_per_incr, "dW_E^0 = (kT/kK) C cos(lat)", "gon/incr"},
-    OutputLabel{OutputId::one_plus_kt_kk_torsion, "1 + kT/kK from torsion (33), cross-check", "1"},
-    OutputLabel{OutputId::alpha_k_gon, "alpha_K  gyro north on the circle (15)", "gon"},
-    OutputLabel{OutputId::w_gon, "W = Z - alpha_K  gyro azimuth", "gon"},
-    OutputLabel{OutputId::e_gon, "E  instrument constant", "gon"},
-    OutputLabel{OutputId::azimuth_gon, "A = W + E  azimuth", "gon"},
-    OutputLabel{OutputId::grid_bearing_gon, "t = A - gamma  grid bearing", "gon"},
+    OutputLabel{OutputId::one_plus_kt_kk, "1 + kT/kK", "1", "(1 + kT/kK)"},
+    OutputLabel{OutputId::c_gon_per_incr, "C  scale factor", "gon/incr", "C"},
+    OutputLabel{OutputId::c_star_gon_per_incr, "C* = (1 + kT/kK) C", "gon/incr", "C*"},
+    OutputLabel{OutputId::dwe0_gon_per_incr, "dW_E^0 = (kT/kK) C cos(lat)", "gon/incr", "dW_E^0"},
+    OutputLabel{OutputId::one_plus_kt_kk_torsion, "1 + kT/kK from torsion (33), cross-check", "1", "(1 + kT/kK)"},
+    OutputLabel{OutputId::alpha_k_gon, "alpha_K  gyro north on the circle (15)", "gon", "alpha_K"},
+    OutputLabel{OutputId::w_gon, "W = Z - alpha_K  gyro azimuth", "gon", "W"},
+    OutputLabel{OutputId::e_gon, "E  instrument constant", "gon", "E"},
+    OutputLabel{OutputId::azimuth_gon, "A = W + E  azimuth", "gon", "A"},
+    OutputLabel{OutputId::grid_bearing_gon, "t = A - gamma  grid bearing", "gon", "t"},
 };
 
 std::string id_of(const SetReport& s, const std::string& role) {
@@ -104,8 +105,9 @@ std::vector<TableRow> input_rows(const SetReport& s) {
     std::snprintf(value, sizeof value, "%.12g", q.value);
     std::snprintf(sigma, sizeof sigma, "%.6g", q.sigma);
     const std::string role = role_of_input(id);
-    std::string from = role.empty() ? (id == InputId::latitude_deg ? "gyrod's config (site.latitude_deg)" : "entered")
-                                    : role + " " + id_of(s, role);
+    std::string from = role.empty()
+                           ? (id == InputId::latitude_deg ? "gyrod's config (site.latitude_deg)" : "entered")
+                           : role + " " + (id_of(s, role).empty() ? "(no id in the set's meta)" : id_of(s, role));
     if (id == InputId::w1 || id == InputId::w2) {
       from = "gyro1 " + id_of(s, "gyro1") + ", gyro2 " + id_of(s, "gyro2") + " (weighted)";
     }
@@ -120,7 +122,7 @@ std::vector<TableRow> input_rows(const SetReport& s) {
 
 double measurement_lines(cairo_t* cr, double y, const SetReport& s) {
   constexpr double kThumbWidth = 110;
-  constexpr double kThumbHeight = 38;
+  constexpr double kThumbHeight = 44;
   for (const std::string& role : set_roles()) {
     const std::string id = id_of(s, role);
     const auto found = s.measurements.find(role);
@@ -136,17 +138,23 @@ double measurement_lines(cairo_t* cr, double y, const SetReport& s) {
       const json& r = m.journal.result();
       std::string line = text(r, "kind") + ", " + text(r, "end");
       if (const auto t = number(r, "t")) line += ", " + duration_text(*t);
-      if (const auto mean = number(r, "mean"))
-        line += "; mean " + value_sigma(*mean, number(r, "mean_sigma"), 5, true) + " incr";
-      if (const auto omega = number(r, "omega"); omega && *omega > 0)
-        line += "; period " + fixed(period_s(*omega), 2) + " s";
+      line += "; " + state_words(text(r, "state"));
       draw_text(cr, text_x, y + 20, fit_text(cr, line, kContentWidth - kThumbWidth - 62));
-      std::string line2 = state_words(text(r, "state"));
-      if (const auto a = number(r, "alpha_s")) line2 += "; alpha_s " + fixed(*a, 5) + " gon";
-      if (const auto z = number(r, "z")) line2 += "; z " + fixed(*z, 5) + " gon";
-      if (const auto w1k = number(r, "w1k"))
-        line2 += "; w1k " + value_sigma(*w1k, number(r, "w1k_sigma"), 9) + " rad/s";
+      std::string line2;
+      if (const auto mean = number(r, "mean")) {
+        line2 += "mean " + value_sigma(*mean, number(r, "mean_sigma"), 5, true) + " incr";
+      }
+      if (const auto omega = number(r, "omega"); omega && *omega > 0) {
+        line2 += "; period " + fixed(period_s(*omega), 2) + " s";
+      }
       draw_text(cr, text_x, y + 31, fit_text(cr, line2, kContentWidth - kThumbWidth - 62));
+      std::string line3;
+      const auto join = [&line3](const std::string& piece) { line3 += (line3.empty() ? "" : "; ") + piece; };
+      if (const auto a = number(r, "alpha_s")) join("alpha_s " + fixed(*a, 5) + " gon");
+      if (const auto z = number(r, "z")) join("z " + fixed(*z, 5) + " gon");
+      if (const auto w1k = number(r, "w1k")) join("w1k " + value_sigma(*w1k, number(r, "w1k_sigma"), 9) + " rad/s");
+      if (!text(r, "note").empty()) join("note " + text(r, "note"));
+      draw_text(cr, text_x, y + 42, fit_text(cr, line3, kContentWidth - kThumbWidth - 62));
       draw_thumbnail(cr, Rect{kMarginPt + kContentWidth - kThumbWidth, y, kThumbWidth, kThumbHeight}, m.analysis);
     } else {
       const auto why = s.missing.find(role);
@@ -211,6 +219,19 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
                  "1 + kT/kK: " + kt_kk_source_text(s->result.plan) + ".  C: " + c_source_text(s->result.plan) + ".",
                  style::kLineGapPt) +
              4;
+         // The surveyor's answer first, large: W (and A, t when there).
+         set_font(cr, Font::sans_bold, 11.5);
+         for (const OutputLabel& label : kOutputs) {
+           const bool answer = label.id == OutputId::w_gon || label.id == OutputId::azimuth_gon ||
+                               label.id == OutputId::grid_bearing_gon;
+           const auto* o = s->result.find(label.id);
+           if (!answer || o == nullptr) continue;
+           draw_text(cr, kMarginPt, y + 4,
+                     std::string(label.text) + " = " + north_value_text(o->value, o->sigma) + " gon ± " +
+                         north_sigma_text(o->sigma) + " gon");
+           y += 16;
+         }
+         y += 6;
          y = draw_heading(cr, kMarginPt, y, "Results (first-order sigma; Monte Carlo cross-check)");
          y = draw_table(cr, kMarginPt, y, kContentWidth, {"result", "value", "sigma", "MC sigma", "unit"},
                         output_rows(*s), {false, true, true, true, false}) +
@@ -218,8 +239,8 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
          const auto [label, target] = budget_target(*s);
          if (target != nullptr) {
            y = draw_heading(cr, kMarginPt, y,
-                            std::string("Budget of sigma of ") + label.text + " = " + north_sigma_text(target->sigma) +
-                                " " + label.unit + ", largest first");
+                            std::string("Budget of s_") + label.symbol + " = " + north_sigma_text(target->sigma) + " " +
+                                label.unit + ", largest first");
            y = draw_table(cr, kMarginPt, y, kContentWidth,
                           {"input", "value ± sigma", "derivative", "contribution", "share of s²"},
                           budget_rows(*s, *target, label.unit), {false, false, true, true, true}) +

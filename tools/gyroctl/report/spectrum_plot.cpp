@@ -56,7 +56,7 @@ void draw_spectrum_plot(cairo_t* cr, const Rect& where, const MeasurementJournal
   if (w.empty()) {
     frame.note(0, a.has_model ? "too few samples for a spectrum" : a.refit_note);
   } else {
-    frame.note(omega2 ? 1 : 0, "Welch, Hann, resolution " + fixed(a.spectrum_resolution_rad_s, 3) + " rad/s");
+    frame.note(omega2 ? 1 : 0, "Welch/Hann, Δω " + fixed(a.spectrum_resolution_rad_s, 3) + " rad/s");
   }
 }
 
