@@ -39,7 +39,9 @@ std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
   constexpr int kLabel = 9;  // "+12.345 |"
   const int columns = width - kLabel - 1;
   if (columns < 10) return out;
-  const double t_end = points_.back().t_s;
+  const double t_last = points_.back().t_s;
+  // Early in a measurement the trace grows from t = 0 at the left, like a chart recorder.
+  const double t_end = style.from_zero && t_last < window_s ? window_s : t_last;
   const double t_begin = t_end - window_s;
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
@@ -94,11 +96,11 @@ std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
     out.push_back(prefix + grid[static_cast<std::size_t>(r)]);
   }
   if (style.time_axis) {
-    // Ticks at round times, at least 8 columns apart so that their labels fit.
+    // Ticks at round times, far enough apart for their labels.
     constexpr std::array<double, 12> kSteps = {5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600, 7200};
     double step = kSteps.back();
     for (const double s : kSteps) {
-      if (s / window_s * columns >= 8.0) {
+      if (s / window_s * columns >= 6.5) {
         step = s;
         break;
       }
@@ -106,13 +108,17 @@ std::vector<std::string> TracePlot::render(int width, int rows, double window_s,
     const double origin = style.relative_time ? t_end : 0.0;
     std::string axis(static_cast<std::size_t>(columns), '-');
     std::string labels(static_cast<std::size_t>(columns) + 8, ' ');
+    std::size_t free_from = 0;
     for (double t = std::ceil((t_begin - origin) / step) * step; t <= t_end - origin + 1e-9; t += step) {
       const int c =
           std::clamp(static_cast<int>(std::floor((t + origin - t_begin) / window_s * columns)), 0, columns - 1);
       axis[static_cast<std::size_t>(c)] = '+';
       const std::string label = time_label(t, false);
-      if (static_cast<std::size_t>(c) + label.size() <= labels.size())
-        labels.replace(static_cast<std::size_t>(c), label.size(), label);
+      const auto at = static_cast<std::size_t>(c);
+      if (at >= free_from && at + label.size() <= labels.size()) {  // labels never overlap
+        labels.replace(at, label.size(), label);
+        free_from = at + label.size() + 1;
+      }
     }
     while (!labels.empty() && labels.back() == ' ') labels.pop_back();
     out.push_back(std::string(9, ' ') + "+" + axis);

@@ -28,6 +28,7 @@ class TracePlot {
   struct Style {
     bool time_axis = false;               ///< two more lines: ticks and their times
     bool relative_time = false;           ///< label times as before the newest point ("-1:30"), not as t
+    bool from_zero = false;               ///< a measurement shorter than the window starts at the left edge
     std::function<double(double)> curve;  ///< the fitted curve u(t), drawn as '.'; empty: none
   };
 

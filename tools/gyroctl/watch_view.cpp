@@ -216,9 +216,14 @@ std::vector<std::string> render_watch_screen(const WatchModel& m, const ScreenSt
     TracePlot::Style trace_style;
     trace_style.time_axis = true;
     trace_style.relative_time = !f.contains("t");
+    trace_style.from_zero = f.contains("t");
     if (with_curve) {
       const json model = *m.curve;
-      trace_style.curve = [model](double t) { return curve_at(model, t); };
+      const double t_now = number(f, "t").value_or(0.0);
+      // The fit where the measurement has data: not before its start, not beyond now.
+      trace_style.curve = [model, t_now](double t) {
+        return t >= 0.0 && t <= t_now ? curve_at(model, t) : std::nan("");
+      };
     }
     const std::string indent = narrow ? "" : "  ";
     for (auto& line : m.trace.render(style.width - static_cast<int>(indent.size()), rows, window_s, number(f, "mean"),

@@ -1,6 +1,7 @@
 // What gyroctl prints for people and how it reads its input, without gyrod: numbers
 // with sigmas, durations, states, the trace plot, the watch line and screen, the
 // status and results views, and the export's role assignment.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -205,6 +206,75 @@ TEST(WatchView, ScreenFitsTheTerminalAndSaysTheState) {
   }
   const auto plain = render_watch_screen(model, {.width = 80, .height = 24, .color = false});
   for (const auto& l : plain) EXPECT_EQ(l.find('\x1b'), std::string::npos) << l;
+}
+
+// A phone held upright: 40 columns. Every number a surveyor needs is on the screen, the
+// trace has its time axis, and a watch started mid-measurement shows gyrod's HISTORY:
+// the whole swing from the start, with the fitted curve.
+TEST(WatchView, FortyColumnsWithHistoryAndATimeAxis) {
+  WatchModel model;
+  model.source = "v4l2:/dev/video0 (long details)";
+  model.take({{"class", "MEASUREMENT"}, {"event", "started"}, {"id", "20250301-101502-gyro"}, {"kind", "gyro"}}, 0);
+  json history = {{"class", "HISTORY"}, {"id", "20250301-101502-gyro"}, {"running", true}};
+  json t = json::array();
+  json lo = json::array();
+  json hi = json::array();
+  const double w = 2.0 * std::numbers::pi / 453.0;
+  for (int i = 0; i < 300; ++i) {
+    const double ti = i * 1.5;
+    t.push_back(ti);
+    lo.push_back(6.0 * std::cos(w * ti) - 0.05);
+    hi.push_back(6.0 * std::cos(w * ti) + 0.05);
+  }
+  history["t"] = t;
+  history["min"] = lo;
+  history["max"] = hi;
+  history["model"] = {{"mean", 0.08114}, {"amplitude", 6.0}, {"damping", 0.0}, {"omega", w}, {"phase", 0.0}};
+  model.take(history, 0);
+  EXPECT_FALSE(model.trace.empty());  // before any FRAME: the swing so far
+  EXPECT_NEAR(curve_at(*model.curve, 0.0), 6.08114, 1e-9);
+  model.take(frame(450.0, 6.0 * std::cos(w * 450.0), 0.08114, "converged"), 0);
+  const auto lines = render_watch_screen(model, {.width = 40, .height = 30, .color = false});
+  std::string all;
+  for (const auto& l : lines) {
+    EXPECT_LE(visible_width(l), 40U) << l;
+    all += l + "\n";
+  }
+  EXPECT_THAT(all, HasSubstr("you may stop"));
+  EXPECT_THAT(all, HasSubstr("+0.08114 ± 0.00042"));
+  EXPECT_THAT(all, HasSubstr("453.00"));  // the period on its own line
+  EXPECT_THAT(all, HasSubstr("20250301-101502-gyro"));
+  EXPECT_THAT(all, HasSubstr("frames lost 3"));
+  EXPECT_THAT(all, HasSubstr("+---"));  // the time axis ...
+  EXPECT_THAT(all, HasSubstr("5:00"));  // ... labelled in min:s since the start
+  EXPECT_THAT(all, HasSubstr("*"));
+  // The swing from HISTORY reaches both turning points: +6 at t = 0 and -6 at 226 s.
+  EXPECT_THAT(all, HasSubstr("+6.0"));
+  EXPECT_THAT(all, HasSubstr("-6.0"));
+}
+
+TEST(TracePlotTest, TimeAxisAndFittedCurve) {
+  TracePlot plot;
+  for (int i = 0; i <= 120; ++i) plot.add(i * 1.0, i < 60 ? 1.0 : -1.0);
+  TracePlot::Style style;
+  style.time_axis = true;
+  const auto lines = plot.render(40, 4, 120.0, std::nullopt, style);
+  ASSERT_EQ(lines.size(), 6U);  // 4 rows, the axis, its labels
+  EXPECT_THAT(lines[4], HasSubstr("+---"));
+  EXPECT_THAT(lines[5], HasSubstr("1:00"));
+  style.relative_time = true;
+  EXPECT_THAT(plot.render(40, 4, 120.0, std::nullopt, style)[5], HasSubstr("-1:00"));
+  // The curve shows as dots where no sample is: a plot with only the curve's trace.
+  TracePlot sparse;
+  sparse.add(0.0, 1.0);
+  sparse.add(100.0, -1.0);
+  style.relative_time = false;
+  style.curve = [](double t) { return 1.0 - t / 50.0; };
+  std::string dots;
+  for (const auto& l : sparse.render(40, 5, 100.0, std::nullopt, style)) dots += l;
+  EXPECT_GT(std::count(dots.begin(), dots.end(), '.'), 10);
+  EXPECT_EQ(TracePlot::time_label(75.0, false), "1:15");
+  EXPECT_EQ(TracePlot::time_label(-30.0, false), "-30s");
 }
 
 TEST(StatusView, IdleAndRunning) {
