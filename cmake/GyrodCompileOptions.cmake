@@ -1,12 +1,19 @@
 # Warnings, sanitizers and the helper every gyrod target uses.
+# -Wnull-dereference is a flow analysis that depends on inlining: under the sanitizers'
+# instrumentation GCC 12 reports paths inside libstdc++ and CLI11 that cannot happen.
+# Unsanitized builds keep it; sanitized ones check at run time (UBSan). (Decided here,
+# not in a generator expression: GYROD_SANITIZE's comma, "address,undefined", would
+# split $<BOOL:...> into two arguments.)
+if(GYROD_SANITIZE)
+  set(GYROD_NULL_DEREFERENCE_WARNING "")
+else()
+  set(GYROD_NULL_DEREFERENCE_WARNING -Wnull-dereference)
+endif()
 add_library(gyrod_compile_options INTERFACE)
 target_compile_options(gyrod_compile_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
-  # -Wnull-dereference is a flow analysis that depends on inlining: under the
-  # sanitizers' instrumentation GCC 12 reports paths inside libstdc++ and CLI11 that
-  # cannot happen. Unsanitized builds keep it; sanitized ones check at run time (UBSan).
-  $<$<NOT:$<BOOL:${GYROD_SANITIZE}>>:-Wnull-dereference>
+  ${GYROD_NULL_DEREFERENCE_WARNING}
   $<$<BOOL:${GYROD_WERROR}>:-Werror>)
 target_include_directories(gyrod_compile_options INTERFACE ${PROJECT_SOURCE_DIR})
 

@@ -8,7 +8,7 @@
 namespace gyrod::daemon {
 
 inline constexpr int kProtoMajor = 1;
-inline constexpr int kProtoMinor = 1;  // 1: RECORD, SNAPSHOT; tags on STATUS and VERSION replies
+inline constexpr int kProtoMinor = 2;  // 1: RECORD, SNAPSHOT; tags on STATUS and VERSION replies. 2: HISTORY, JOURNAL
 inline constexpr std::string_view kRelease = GYROD_VERSION;
 
 }  // namespace gyrod::daemon

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -12,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/north/north_solver.hpp"
+#include "daemon/utc_time.hpp"
 #include "tools/gyroctl/command_support.hpp"
 #include "tools/gyroctl/gyrod_client.hpp"
 #include "tools/gyroctl/north_input_json.hpp"
@@ -43,15 +43,6 @@ struct ReportOptions {
 };
 
 constexpr const char* kStateJournal = "/var/lib/gyrod";
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
 
 std::shared_ptr<const report::MeasurementReport> measurement(JournalSource& source, const std::string& id) {
   auto m = std::make_shared<report::MeasurementReport>();
@@ -115,7 +106,7 @@ int run_report(const ReportOptions& o) {
   }
   const auto started = std::chrono::steady_clock::now();
   report::ReportDocument document;
-  document.footer = "gyroctl report, drawn " + utc_now() + " from " + source->description();
+  document.footer = "gyroctl report, drawn " + daemon::utc_iso8601(std::chrono::system_clock::now()) + " from " + source->description();
   if (!o.set.empty()) {
     const auto s = set_report(*source, o.set);
     report::add_set_pages(document, s);
@@ -139,6 +130,7 @@ int run_report(const ReportOptions& o) {
     ids.insert(ids.end(), more.begin(), more.end());
   }
   for (const std::string& id : ids) report::add_measurement_pages(document, measurement(*source, id));
+  const auto analysed = std::chrono::steady_clock::now();
 
   if (!o.output.empty()) {
     report::write_pdf(document, o.output, o.force);
@@ -155,8 +147,9 @@ int run_report(const ReportOptions& o) {
     const auto files = report::write_pngs(document, o.png, o.dpi);
     std::cout << "wrote " << files.size() << " PNG files to " << o.png << "\n";
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::fprintf(stderr, "gyroctl report: %.2f s\n", seconds);
+  const auto seconds = [](auto from, auto to) { return std::chrono::duration<double>(to - from).count(); };
+  std::fprintf(stderr, "gyroctl report: journals read and refitted in %.2f s, drawn and written in %.2f s\n",
+               seconds(started, analysed), seconds(analysed, std::chrono::steady_clock::now()));
   return 0;
 }
 

@@ -15,7 +15,6 @@ namespace gyrod::tools::gyroctl::report {
 namespace {
 
 using style::kMarginPt;
-constexpr double kContentWidth = style::kPageWidthPt - 2 * kMarginPt;
 constexpr double kGap = 12.0;
 
 using PlotFunction = void (*)(cairo_t*, const Rect&, const MeasurementJournal&, const MeasurementAnalysis&);
@@ -28,18 +27,18 @@ struct PlotKind {
 };
 
 // Sizes on the page (and of the figure files).
-constexpr PlotKind kSwing{"swing", draw_swing_plot, kContentWidth, 225};
-constexpr PlotKind kResiduals{"residuals", draw_residual_plot, kContentWidth, 165};
-constexpr PlotKind kRunningMean{"running-mean", draw_running_mean_plot, kContentWidth, 190};
-constexpr PlotKind kOvertone{"overtone", draw_overtone_plot, (kContentWidth - kGap) / 2, 165};
-constexpr PlotKind kSpectrum{"spectrum", draw_spectrum_plot, (kContentWidth - kGap) / 2, 165};
+constexpr PlotKind kSwing{"swing", draw_swing_plot, style::kContentWidthPt, 225};
+constexpr PlotKind kResiduals{"residuals", draw_residual_plot, style::kContentWidthPt, 165};
+constexpr PlotKind kRunningMean{"running-mean", draw_running_mean_plot, style::kContentWidthPt, 190};
+constexpr PlotKind kOvertone{"overtone", draw_overtone_plot, (style::kContentWidthPt - kGap) / 2, 165};
+constexpr PlotKind kSpectrum{"spectrum", draw_spectrum_plot, (style::kContentWidthPt - kGap) / 2, 165};
 
 double result_line(cairo_t* cr, double y, const MeasurementJournal& j) {
   const auto header = result_columns_header();
   const auto cells = result_columns(j.result());
   TableRow h(header.begin(), header.end() - 1);  // the note gets its own line
   TableRow row(cells.begin(), cells.end() - 1);
-  y = draw_table(cr, kMarginPt, y, kContentWidth, h, {row});
+  y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, h, {row});
   const std::string state = state_words(text(j.result(), "state"));
   set_font(cr, Font::sans_bold, 10.0);
   const bool converged = text(j.result(), "state") == "converged";
@@ -55,14 +54,14 @@ double draw_page_title(cairo_t* cr, const std::string& title, const std::string&
   set_colour(cr, style::kInk);
   set_font(cr, Font::sans_bold, style::kTitlePt);
   double y = kMarginPt + 4;
-  draw_text(cr, kMarginPt, y, fit_text(cr, title, kContentWidth));
+  draw_text(cr, kMarginPt, y, fit_text(cr, title, style::kContentWidthPt));
   y += 14;
   set_font(cr, Font::sans, style::kTextPt);
-  y = draw_wrapped(cr, kMarginPt, y, kContentWidth, subtitle, style::kLineGapPt);
+  y = draw_wrapped(cr, kMarginPt, y, style::kContentWidthPt, subtitle, style::kLineGapPt);
   set_colour(cr, style::kAxis);
   cairo_set_line_width(cr, 0.5);
   cairo_move_to(cr, kMarginPt, y - 6);
-  cairo_line_to(cr, kMarginPt + kContentWidth, y - 6);
+  cairo_line_to(cr, kMarginPt + style::kContentWidthPt, y - 6);
   cairo_stroke(cr);
   set_colour(cr, style::kInk);
   return y + 6;
@@ -85,7 +84,7 @@ void add_measurement_pages(ReportDocument& document, std::shared_ptr<const Measu
          }
          if (!m->analysis.verdict.empty()) {
            set_font(cr, Font::sans, style::kTextPt);
-           draw_wrapped(cr, kMarginPt, y, kContentWidth, "Model adequacy: " + m->analysis.verdict, style::kLineGapPt);
+           draw_wrapped(cr, kMarginPt, y, style::kContentWidthPt, "Model adequacy: " + m->analysis.verdict, style::kLineGapPt);
          }
          draw_footer(cr, page);
        }});
@@ -99,15 +98,15 @@ void add_measurement_pages(ReportDocument& document, std::shared_ptr<const Measu
                         a);
          y += kOvertone.height_pt + kGap + 6;
          y = draw_heading(cr, kMarginPt, y, "Fit parameters (gyrod's final fit, 1 sigma)");
-         y = draw_table(cr, kMarginPt, y, kContentWidth, {"parameter", "value ± sigma", "unit"}, parameter_rows(j, a)) +
+         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"parameter", "value ± sigma", "unit"}, parameter_rows(j, a)) +
              6;
          constexpr double kKey = 112;
          y = draw_heading(cr, kMarginPt, y, "State");
-         y = draw_key_values(cr, kMarginPt, y, kContentWidth, kKey, state_rows(j, a)) + 6;
+         y = draw_key_values(cr, kMarginPt, y, style::kContentWidthPt, kKey, state_rows(j, a)) + 6;
          y = draw_heading(cr, kMarginPt, y, "Frames and readout");
-         y = draw_key_values(cr, kMarginPt, y, kContentWidth, kKey, frame_rows(j, a)) + 6;
+         y = draw_key_values(cr, kMarginPt, y, style::kContentWidthPt, kKey, frame_rows(j, a)) + 6;
          y = draw_heading(cr, kMarginPt, y, "Metadata");
-         y = draw_key_values(cr, kMarginPt, y, kContentWidth, kKey, metadata_rows(j)) + 6;
+         y = draw_key_values(cr, kMarginPt, y, style::kContentWidthPt, kKey, metadata_rows(j)) + 6;
          const auto events = event_rows(j);
          const double bottom = style::kPageHeightPt - kMarginPt - 10;
          if (!events.empty() && y < bottom - 30) {
@@ -120,7 +119,7 @@ void add_measurement_pages(ReportDocument& document, std::shared_ptr<const Measu
            if (shown.size() < events.size()) {
              shown.back() = {"...", std::to_string(events.size() - shown.size() + 1) + " more in the journal"};
            }
-           draw_key_values(cr, kMarginPt, y, kContentWidth, kKey, shown);
+           draw_key_values(cr, kMarginPt, y, style::kContentWidthPt, kKey, shown);
          }
          draw_footer(cr, page);
        }});

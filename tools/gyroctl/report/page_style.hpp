@@ -17,6 +17,7 @@ namespace style {
 inline constexpr double kPageWidthPt = 595.276;  // A4, 210 mm
 inline constexpr double kPageHeightPt = 841.89;  // 297 mm
 inline constexpr double kMarginPt = 42.0;
+inline constexpr double kContentWidthPt = kPageWidthPt - 2 * kMarginPt;
 inline constexpr double kTitlePt = 13.0;
 inline constexpr double kTextPt = 8.5;
 inline constexpr double kSmallPt = 7.0;

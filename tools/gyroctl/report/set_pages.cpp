@@ -21,7 +21,6 @@ using core::north::InputId;
 using core::north::OutputId;
 using nlohmann::json;
 using style::kMarginPt;
-constexpr double kContentWidth = style::kPageWidthPt - 2 * kMarginPt;
 
 struct OutputLabel {
   OutputId id;
@@ -139,7 +138,7 @@ double measurement_lines(cairo_t* cr, double y, const SetReport& s) {
       std::string line = text(r, "kind") + ", " + text(r, "end");
       if (const auto t = number(r, "t")) line += ", " + duration_text(*t);
       line += "; " + state_words(text(r, "state"));
-      draw_text(cr, text_x, y + 20, fit_text(cr, line, kContentWidth - kThumbWidth - 62));
+      draw_text(cr, text_x, y + 20, fit_text(cr, line, style::kContentWidthPt - kThumbWidth - 62));
       std::string line2;
       if (const auto mean = number(r, "mean")) {
         line2 += "mean " + value_sigma(*mean, number(r, "mean_sigma"), 5, true) + " incr";
@@ -147,20 +146,20 @@ double measurement_lines(cairo_t* cr, double y, const SetReport& s) {
       if (const auto omega = number(r, "omega"); omega && *omega > 0) {
         line2 += "; period " + fixed(period_s(*omega), 2) + " s";
       }
-      draw_text(cr, text_x, y + 31, fit_text(cr, line2, kContentWidth - kThumbWidth - 62));
+      draw_text(cr, text_x, y + 31, fit_text(cr, line2, style::kContentWidthPt - kThumbWidth - 62));
       std::string line3;
       const auto join = [&line3](const std::string& piece) { line3 += (line3.empty() ? "" : "; ") + piece; };
       if (const auto a = number(r, "alpha_s")) join("alpha_s " + fixed(*a, 5) + " gon");
       if (const auto z = number(r, "z")) join("z " + fixed(*z, 5) + " gon");
       if (const auto w1k = number(r, "w1k")) join("w1k " + value_sigma(*w1k, number(r, "w1k_sigma"), 9) + " rad/s");
       if (!text(r, "note").empty()) join("note " + text(r, "note"));
-      draw_text(cr, text_x, y + 42, fit_text(cr, line3, kContentWidth - kThumbWidth - 62));
-      draw_thumbnail(cr, Rect{kMarginPt + kContentWidth - kThumbWidth, y, kThumbWidth, kThumbHeight}, m.analysis);
+      draw_text(cr, text_x, y + 42, fit_text(cr, line3, style::kContentWidthPt - kThumbWidth - 62));
+      draw_thumbnail(cr, Rect{kMarginPt + style::kContentWidthPt - kThumbWidth, y, kThumbWidth, kThumbHeight}, m.analysis);
     } else {
       const auto why = s.missing.find(role);
       set_colour(cr, style::kAttention);
       draw_text(cr, text_x, y + 20,
-                fit_text(cr, why == s.missing.end() ? "journal not found" : why->second, kContentWidth - 62));
+                fit_text(cr, why == s.missing.end() ? "journal not found" : why->second, style::kContentWidthPt - 62));
       set_colour(cr, style::kInk);
     }
     y += kThumbHeight + 8;
@@ -215,7 +214,7 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
          double y = draw_page_title(cr, "North determination  " + set_name(*s), subtitle);
          set_font(cr, Font::sans, style::kTextPt);
          y = draw_wrapped(
-                 cr, kMarginPt, y, kContentWidth,
+                 cr, kMarginPt, y, style::kContentWidthPt,
                  "1 + kT/kK: " + kt_kk_source_text(s->result.plan) + ".  C: " + c_source_text(s->result.plan) + ".",
                  style::kLineGapPt) +
              4;
@@ -233,7 +232,7 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
          }
          y += 6;
          y = draw_heading(cr, kMarginPt, y, "Results (first-order sigma; Monte Carlo cross-check)");
-         y = draw_table(cr, kMarginPt, y, kContentWidth, {"result", "value", "sigma", "MC sigma", "unit"},
+         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"result", "value", "sigma", "MC sigma", "unit"},
                         output_rows(*s), {false, true, true, true, false}) +
              8;
          const auto [label, target] = budget_target(*s);
@@ -241,13 +240,13 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
            y = draw_heading(cr, kMarginPt, y,
                             std::string("Budget of s_") + label.symbol + " = " + north_sigma_text(target->sigma) + " " +
                                 label.unit + ", largest first");
-           y = draw_table(cr, kMarginPt, y, kContentWidth,
+           y = draw_table(cr, kMarginPt, y, style::kContentWidthPt,
                           {"input", "value ± sigma", "derivative", "contribution", "share of s²"},
                           budget_rows(*s, *target, label.unit), {false, false, true, true, true}) +
                8;
          }
          y = draw_heading(cr, kMarginPt, y, "Inputs (the measurement-set file), to recompute");
-         y = draw_table(cr, kMarginPt, y, kContentWidth, {"key", "value", "sigma", "unit", "from"}, input_rows(*s),
+         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"key", "value", "sigma", "unit", "from"}, input_rows(*s),
                         {false, true, true, false, false}) +
              6;
          if (!s->result.notes.empty()) {
@@ -255,7 +254,7 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
            set_font(cr, Font::sans, style::kTextPt);
            for (const auto& n : s->result.notes) {
              if (y > style::kPageHeightPt - kMarginPt - 20) break;
-             y = draw_wrapped(cr, kMarginPt, y, kContentWidth, "- " + n, style::kLineGapPt);
+             y = draw_wrapped(cr, kMarginPt, y, style::kContentWidthPt, "- " + n, style::kLineGapPt);
            }
          }
          draw_footer(cr, page);
@@ -273,14 +272,14 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
                               }
                               y = draw_heading(cr, kMarginPt, y, "Result ids used");
                               set_font(cr, Font::sans, style::kTextPt);
-                              y = draw_wrapped(cr, kMarginPt, y, kContentWidth,
+                              y = draw_wrapped(cr, kMarginPt, y, style::kContentWidthPt,
                                                ids.empty() ? "none named in the set's meta" : ids, style::kLineGapPt);
                               const json meta = s->set.value("meta", json::object());
                               if (meta.is_object() && !meta.empty()) {
                                 y = draw_heading(cr, kMarginPt, y + 6, "The set's meta");
                                 std::vector<KeyValue> rows;
                                 for (const auto& [k, v] : meta.items()) rows.emplace_back(k, plain_text(v));
-                                draw_key_values(cr, kMarginPt, y, kContentWidth, 90, rows);
+                                draw_key_values(cr, kMarginPt, y, style::kContentWidthPt, 90, rows);
                               }
                               draw_footer(cr, page);
                             }});
