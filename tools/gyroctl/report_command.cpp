@@ -106,7 +106,8 @@ int run_report(const ReportOptions& o) {
   }
   const auto started = std::chrono::steady_clock::now();
   report::ReportDocument document;
-  document.footer = "gyroctl report, drawn " + daemon::utc_iso8601(std::chrono::system_clock::now()) + " from " + source->description();
+  document.footer = "gyroctl report, drawn " + daemon::utc_iso8601(std::chrono::system_clock::now()) + " from " +
+                    source->description();
   if (!o.set.empty()) {
     const auto s = set_report(*source, o.set);
     report::add_set_pages(document, s);

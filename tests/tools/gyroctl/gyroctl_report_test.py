@@ -121,6 +121,15 @@ try:
         print(open(os.path.join(tmp, "gyrod.err")).read(), file=sys.stderr)
         raise SystemExit("gyrod did not create its socket")
 
+    # The new subcommands' --help teaches, with examples; bad arguments exit 2.
+    for sub in ["report", "wait-converged"]:
+        rc, out, _ = gyroctl(sub, "--help")
+        check(rc == 0 and "Examples:" in out and f"gyroctl {sub}" in out, f"{sub} --help has no examples")
+    rc, _, err = gyroctl("report", "--socket", sock)
+    check(rc == 2 and "ID" in err, f"report without ids: exit {rc}: {err!r}")
+    rc, _, err = gyroctl("wait-converged", "--timeout", "-1", "--socket", sock)
+    check(rc == 2 and "wait-converged --help" in err, f"wait-converged --timeout -1: exit {rc}: {err!r}")
+
     # wait-converged without a measurement: exit 4, said why.
     rc, _, err = gyroctl("wait-converged", "--timeout", "5", "--socket", sock)
     check(rc == 4 and "no measurement" in err, f"wait-converged while idle: exit {rc}: {err!r}")

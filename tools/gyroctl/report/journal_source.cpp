@@ -74,8 +74,19 @@ class GyrodSource final : public JournalSource {
     std::string contents;
     std::uint64_t offset = 0;
     for (;;) {
-      const json part =
-          client_.request({{"class", "JOURNAL"}, {"id", id}, {"offset", offset}}, "JOURNAL", std::chrono::seconds(20));
+      json part;
+      try {
+        part = client_.request({{"class", "JOURNAL"}, {"id", id}, {"offset", offset}}, "JOURNAL",
+                               std::chrono::seconds(20));
+      } catch (const GyrodError& e) {
+        const std::string what = e.what();
+        if (what.find("unknown class") != std::string::npos) {
+          throw GyrodError(what + " (a gyrod older than protocol 1.2 cannot send its journal: copy " +
+                           "journal.directory and use --journal DIR)");
+        }
+        if (what.find("no measurement with id") != std::string::npos) throw InputError(what);  // a bad id: exit 2
+        throw;
+      }
       contents += text(part, "data");
       const auto next = number(part, "next_offset");
       const auto size = number(part, "size");

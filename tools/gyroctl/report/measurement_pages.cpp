@@ -84,7 +84,8 @@ void add_measurement_pages(ReportDocument& document, std::shared_ptr<const Measu
          }
          if (!m->analysis.verdict.empty()) {
            set_font(cr, Font::sans, style::kTextPt);
-           draw_wrapped(cr, kMarginPt, y, style::kContentWidthPt, "Model adequacy: " + m->analysis.verdict, style::kLineGapPt);
+           draw_wrapped(cr, kMarginPt, y, style::kContentWidthPt, "Model adequacy: " + m->analysis.verdict,
+                        style::kLineGapPt);
          }
          draw_footer(cr, page);
        }});
@@ -98,7 +99,8 @@ void add_measurement_pages(ReportDocument& document, std::shared_ptr<const Measu
                         a);
          y += kOvertone.height_pt + kGap + 6;
          y = draw_heading(cr, kMarginPt, y, "Fit parameters (gyrod's final fit, 1 sigma)");
-         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"parameter", "value ± sigma", "unit"}, parameter_rows(j, a)) +
+         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"parameter", "value ± sigma", "unit"},
+                        parameter_rows(j, a)) +
              6;
          constexpr double kKey = 112;
          y = draw_heading(cr, kMarginPt, y, "State");

@@ -154,7 +154,8 @@ double measurement_lines(cairo_t* cr, double y, const SetReport& s) {
       if (const auto w1k = number(r, "w1k")) join("w1k " + value_sigma(*w1k, number(r, "w1k_sigma"), 9) + " rad/s");
       if (!text(r, "note").empty()) join("note " + text(r, "note"));
       draw_text(cr, text_x, y + 42, fit_text(cr, line3, style::kContentWidthPt - kThumbWidth - 62));
-      draw_thumbnail(cr, Rect{kMarginPt + style::kContentWidthPt - kThumbWidth, y, kThumbWidth, kThumbHeight}, m.analysis);
+      draw_thumbnail(cr, Rect{kMarginPt + style::kContentWidthPt - kThumbWidth, y, kThumbWidth, kThumbHeight},
+                     m.analysis);
     } else {
       const auto why = s.missing.find(role);
       set_colour(cr, style::kAttention);
@@ -246,8 +247,8 @@ void add_set_pages(ReportDocument& document, std::shared_ptr<const SetReport> s)
                8;
          }
          y = draw_heading(cr, kMarginPt, y, "Inputs (the measurement-set file), to recompute");
-         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"key", "value", "sigma", "unit", "from"}, input_rows(*s),
-                        {false, true, true, false, false}) +
+         y = draw_table(cr, kMarginPt, y, style::kContentWidthPt, {"key", "value", "sigma", "unit", "from"},
+                        input_rows(*s), {false, true, true, false, false}) +
              6;
          if (!s->result.notes.empty()) {
            y = draw_heading(cr, kMarginPt, y, "Notes");

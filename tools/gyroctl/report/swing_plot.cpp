@@ -12,6 +12,7 @@ void draw_swing_plot(cairo_t* cr, const Rect& where, const MeasurementJournal& j
   double lo = 0;
   double hi = 0;
   range_of(a.u_incr, 0.06, lo, hi);
+  hi += 0.14 * (hi - lo);  // headroom for the legend, so that it hides no turning point
   PlotFrame frame(cr, where, time_axis(a.span_s), Axis{lo, hi, "position [incr]"},
                   "Pointer position and the fitted oscillation");
   frame.draw_axes();
