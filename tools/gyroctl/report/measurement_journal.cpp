@@ -11,7 +11,7 @@ namespace {
 
 using nlohmann::json;
 
-// Fields of SAMPLE and FIT that are not the record's content.
+// A META line's fields into the header (or summary): everything but its class and id.
 void merge_metadata(json& into, const json& meta) {
   for (const auto& [key, value] : meta.items()) {
     if (key == "class" || key == "id") continue;
