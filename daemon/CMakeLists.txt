@@ -2,12 +2,15 @@
 add_library(gyrod_daemon STATIC
   daemon.cpp
   daemon_stats.cpp
+  fit_curve.cpp
   frame_recorder.cpp
   frame_ring.cpp
   gpiod_led_backend.cpp
   gyrod_main.cpp
+  history_ring.cpp
   journal.cpp
   journal_file.cpp
+  journal_part.cpp
   journal_reader.cpp
   journal_recovery.cpp
   json_writer.cpp
@@ -35,6 +38,7 @@ add_library(gyrod_daemon STATIC
   snapshot_writer.cpp
   socket_listener.cpp
   socket_server.cpp
+  socket_server_history.cpp
   state_directory.cpp
   systemd_notifier.cpp
   utc_time.cpp

@@ -279,6 +279,7 @@ void MeasurementPipeline::report_wrong_size(const cv::Mat& grey) {
 
 void MeasurementPipeline::fill_fit(FrameRecord& record) const {
   record.fit = to_fit_fields(fitter_->estimate());
+  record.curve = fit_curve_of(fitter_->estimate());
 }
 
 void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {

@@ -17,6 +17,7 @@
 
 #include "config/config.hpp"
 #include "core/fit/readings_fit.hpp"
+#include "daemon/fit_curve.hpp"
 
 namespace gyrod::daemon {
 
@@ -99,6 +100,7 @@ struct FrameRecord {
   std::optional<std::int64_t> frames_lost;     ///< [frames_lost] lost so far in this measurement
   MeasurementId measurement;                   ///< [measurement] id of the running measurement; empty when idle
   FitFields fit;
+  FitCurve curve;  ///< the fit's full curve (not in FRAME): HISTORY draws it
 };
 static_assert(std::is_trivially_copyable_v<FrameRecord>, "FrameRecord travels through the handoff by copy");
 

@@ -63,13 +63,25 @@ struct RecordRequest {
   std::optional<MeasurementKind> start;  ///< begin a measurement of this kind with the first recorded frame
   MeasurementMetadata metadata;          ///< for that measurement
 };
+/// The running (or last) measurement's positions in time bins and the current fitted
+/// curve (docs/protocol.md, HISTORY): at most `points` bins.
+struct HistoryRequest {
+  std::optional<std::int64_t> points;
+};
+/// A part of a result's journal file from byte `offset` (docs/protocol.md, JOURNAL).
+struct JournalRequest {
+  std::string id;
+  std::uint64_t offset = 0;
+};
 /// Writes the next frame as a PGM into STATE/snapshots (docs/protocol.md, SNAPSHOT).
 struct SnapshotRequest {
   std::string file;  ///< a plain file name; empty: one from the UTC time
 };
 
-using RequestBody = std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
-                                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, ReadingRequest>;
+using RequestBody =
+    std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
+                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, ReadingRequest, HistoryRequest,
+                 JournalRequest>;
 
 struct Request {
   std::string tag;  ///< echoed in the direct reply, so a client can match replies to requests
@@ -88,6 +100,7 @@ inline constexpr std::size_t kMaxRequestBytes = 65536;
 /// so anything deeper is refused before it is parsed.
 inline constexpr std::size_t kMaxRequestDepth = 4;
 inline constexpr std::size_t kMaxTagBytes = 64;
+inline constexpr std::int64_t kMaxHistoryPoints = 1024;
 
 [[nodiscard]] std::variant<Request, RequestError> parse_request(std::string_view line);
 

@@ -30,6 +30,7 @@
 #include "daemon/daemon_stats.hpp"
 #include "daemon/events.hpp"
 #include "daemon/handoff.hpp"
+#include "daemon/history_ring.hpp"
 #include "daemon/json_writer.hpp"
 #include "daemon/measurement_set.hpp"
 #include "daemon/socket_listener.hpp"
@@ -43,7 +44,8 @@ inline constexpr std::int64_t kMaxAnnotationsPerResult = 100;
 struct SocketServerSettings {
   config::SocketConfig socket;
   SiteInfo site;
-  std::string source;  ///< the source as STATUS names it
+  std::string source;                  ///< the source as STATUS names it
+  std::string journal_directory = {};  ///< STATE/journal, for JOURNAL; empty: no journal
   /// Longest sleep of the event loop (stall checks; the watchdog sees the loop turn).
   std::chrono::milliseconds idle_timeout{500};
   /// Annotations each result already has (META lines in its journal file), by id.
@@ -89,6 +91,10 @@ class SocketServer {
   void reply_status(Client& c, const std::string& tag);
   void reply_results(Client& c, const ResultsRequest& r, const std::string& tag);
   void reply_export(Client& c, const ExportRequest& r, const std::string& tag);
+  // HISTORY and JOURNAL (socket_server_history.cpp).
+  void reply_history(Client& c, const HistoryRequest& r, const std::string& tag);
+  void reply_journal(Client& c, const JournalRequest& r, const std::string& tag);
+  [[nodiscard]] static std::size_t buffer_capacity(const Client& c);
   void forward(Client& c, Command command);
   /// The running measurement's or a result's info, or nullptr.
   [[nodiscard]] const MeasurementInfo* find_info(std::string_view id) const;
@@ -129,6 +135,8 @@ class SocketServer {
   std::unordered_map<std::string, std::int64_t> annotations_;  ///< per result id, see kMaxAnnotationsPerResult
   std::optional<MeasurementInfo> running_;
   std::optional<FrameRecord> latest_;
+  HistoryRing history_;  ///< the running (or last) measurement's positions
+  std::optional<MeasurementInfo> history_of_;
   std::chrono::steady_clock::time_point started_;
 
   JsonWriter writer_;   ///< the record being fanned out

@@ -102,3 +102,10 @@ gyrod_add_gtest(daemon_camera_motion_e2e_test
   LABELS threads)
 add_dependencies(daemon_camera_motion_e2e_test gyrod)
 target_compile_definitions(daemon_camera_motion_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
+
+# HISTORY and JOURNAL (issue 13): the history ring, and both requests through the
+# socket server; the counting allocator proves frames cost the history no allocation.
+gyrod_add_gtest(daemon_history_test
+  SOURCES history_ring_test.cpp socket_history_test.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
+  LABELS threads)
