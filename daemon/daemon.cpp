@@ -114,8 +114,8 @@ int Daemon::run_threads(int signal_fd) {
     publisher = std::make_unique<StreamPublisher>(STDOUT_FILENO);
   } else {
     SiteInfo site{config.site.latitude_deg, config.scale.sign, config.site.reading_sigma_gon};
-    SocketServerSettings settings{config.socket, site, pipeline_->describe_source(), std::chrono::milliseconds(500),
-                                  std::move(annotations)};
+    SocketServerSettings settings{
+        config.socket, site, pipeline_->describe_source(), {}, std::chrono::milliseconds(500), std::move(annotations)};
     if (options_.journal)
       settings.journal_directory = config.journal.directory + "/" + std::string(journal::kSubdirectory);
     if (const auto watchdog = notifier_.watchdog_interval()) {

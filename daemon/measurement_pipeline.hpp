@@ -70,7 +70,7 @@ class MeasurementPipeline final : public Pipeline {
   double last_timestamp_s_ = 0.0;
   bool have_last_timestamp_ = false;
   bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
-  int wrong_size_cols_ = -1;  ///< the frame size last reported as unreadable
+  int wrong_size_cols_ = -1;    ///< the frame size last reported as unreadable
   int wrong_size_rows_ = -1;
 };
 

@@ -78,10 +78,9 @@ struct SnapshotRequest {
   std::string file;  ///< a plain file name; empty: one from the UTC time
 };
 
-using RequestBody =
-    std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
-                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, ReadingRequest, HistoryRequest,
-                 JournalRequest>;
+using RequestBody = std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
+                                 AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, ReadingRequest,
+                                 HistoryRequest, JournalRequest>;
 
 struct Request {
   std::string tag;  ///< echoed in the direct reply, so a client can match replies to requests

@@ -55,7 +55,7 @@ void SocketServer::reply_history(Client& c, const HistoryRequest& r, const std::
   scratch_.field("class", "HISTORY");
   if (!tag.empty()) scratch_.field("tag", tag);
   if (history_of_) {
-    write_info_members(scratch_, *history_of_);
+    write_info_members(scratch_, *history_of_, false);
     scratch_.field("running", running);
   }
   scratch_.field("bin_s", history_.bin_s() * static_cast<double>(group));

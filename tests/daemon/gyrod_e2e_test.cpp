@@ -151,7 +151,10 @@ TEST_F(GyrodE2E, ClientsStartStopListAndExportOverTheSocket) {
   ASSERT_EQ(results.at("results").size(), 1u);
   EXPECT_EQ(results.at("results")[0].at("mean"), summary.at("mean"));
   c.request(R"({"class":"ANNOTATE","id":")" + id + R"(","note":"checked"})", "MEASUREMENT");
-  const json exported = c.request(R"({"class":"EXPORT"})", "EXPORT");
+  // Stopped while still estimating: the export passes it over unless it is named.
+  EXPECT_FALSE(c.request(R"({"class":"EXPORT"})", "EXPORT").at("set").contains("t_m"));
+  const json exported = c.request(R"({"class":"EXPORT","tape_zero":")" + id + R"("})", "EXPORT");
+  ASSERT_TRUE(exported.at("set").contains("t_m")) << exported.dump();
   EXPECT_EQ(exported.at("set").at("t_m").at("value"), summary.at("mean"));
   EXPECT_EQ(exported.at("set").at("latitude_deg"), 50.92);
   EXPECT_EQ(exported.at("set").at("scale_sign"), 1);

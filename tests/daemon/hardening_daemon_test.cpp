@@ -299,7 +299,9 @@ TEST_F(Hardening, AnAnnotateFloodIsBoundedAndStarvesNothing) {
     samples += r.at("class") == "SAMPLE";
   }
   EXPECT_EQ(samples, summary.at("frames")) << "the running measurement's samples were starved";
-  EXPECT_LT(fs::file_size(dir_ / ("state/journal/" + old + ".ndjson")), 200000u) << "the old result's file grew";
+  // At most kMaxAnnotationsPerResult META lines, each with the note twice ("note" and
+  // "notes" with its time): about 2.1 kB each.
+  EXPECT_LT(fs::file_size(dir_ / ("state/journal/" + old + ".ndjson")), 250000u) << "the old result's file grew";
   EXPECT_THAT(gyrod->stderr_text(), HasSubstr("requests per second"));
   stop(*gyrod);
 }

@@ -8,8 +8,8 @@
 #include <limits>
 #include <thread>
 
-#include <gmock/gmock.h>
 #include <fcntl.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <signal.h>
@@ -484,7 +484,7 @@ TEST(Journal, AnnotationsOfAFinishedResultAreBatched) {
     journal.close(s);
     journal.open(now_info);
     MeasurementMetadata note;
-    note.note = std::string(1000, 'n');
+    note.notes.push_back(Note{"", std::string(1000, 'n')});
     for (int k = 0; k < 2000; ++k) {
       journal.meta(old_info.id, note);
       if (k % 4 == 0) journal.sample(sample(now_info, k / 4));

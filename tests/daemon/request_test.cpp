@@ -133,7 +133,8 @@ TEST(Request, ANulByteIsAnError) {
   EXPECT_THAT(error_of("{\"class\":\"STATUS\"}\0"s), HasSubstr("NUL byte"));
   EXPECT_THAT(error_of("{\"class\":\"STOP\",\"note\":\"a\0b\"}"s), HasSubstr("NUL byte"));
   // The escaped form is ordinary JSON text (and a note may hold it).
-  EXPECT_EQ(parse_as<StopRequest>(R"({"class":"STOP","note":"a\u0000b"})").metadata.note, std::string("a\0b", 3));
+  EXPECT_EQ(parse_as<StopRequest>(R"({"class":"STOP","note":"a\u0000b"})").metadata.note_text(),
+            std::string("a\0b", 3));
 }
 
 // Random lines built from request fragments and noise: every one is parsed to a

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "config/config_loader.hpp"
@@ -88,7 +89,9 @@ int run_evaluate(const EvaluateOptions& o) {
                    : setup.state_directory    ? *setup.state_directory
                                               : fs::path(setup.entries.front().config.journal.directory);
   std::error_code ec;
-  fs::create_directories(store, ec);
+  // The store is checked as gyrod checks its state directory (owner only, 0750): made so.
+  if (store.has_parent_path()) fs::create_directories(store.parent_path(), ec);
+  if (!ec && ::mkdir(store.c_str(), 0750) != 0 && errno != EEXIST) ec = std::error_code(errno, std::generic_category());
   if (ec || ::access(store.c_str(), W_OK) != 0) {
     throw InputError("the results store " + store.string() +
                      " cannot be written; give one with --state-dir DIR (or state_directory in the set file)");

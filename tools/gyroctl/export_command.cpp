@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <string_view>
 
 #include "core/error.hpp"
 #include "tools/gyroctl/command_support.hpp"
@@ -62,7 +63,14 @@ void write_file(const std::string& path, const std::string& text, bool force) {
 
 int run_export(const ExportOptions& o) {
   GyrodClient client(resolve_socket_path(o.socket));
-  nlohmann::json reply = client.request(export_request(o.ids, o.roles, o.allow_mixed_scale), "EXPORT");
+  nlohmann::json reply;
+  try {
+    reply = client.request(export_request(o.ids, o.roles, o.allow_mixed_scale), "EXPORT");
+  } catch (const GyrodError& e) {
+    // An id gyrod does not know is the caller's input, not gyrod's refusal: exit 2.
+    if (std::string_view(e.what()).find(": no result with id ") != std::string_view::npos) throw InputError(e.what());
+    throw;
+  }
   reply.erase("tag");
   if (o.json) {
     std::cout << reply.dump() << '\n';

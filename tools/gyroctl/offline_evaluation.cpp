@@ -33,6 +33,7 @@ class CollectingPublisher final : public Publisher {
   void started(MeasurementStarted) override {}
   void ended(MeasurementEnded event) override { summary = std::move(event.summary); }
   void annotated(MeasurementAnnotated) override {}
+  void fit_event(const FitEventRecord&) override {}  // the SUMMARY carries the fit's verdict
   void reply(DirectReply reply) override { refusals += reply.line; }
   void idle() override {}
 

@@ -67,7 +67,14 @@ const std::set<std::string> kShown = {"class",
                                       "seq",
                                       "position",
                                       "position_px",
-                                      "measurement"};
+                                      "measurement",
+                                      "residual_chi2",
+                                      "sigma_inflation",
+                                      "rejected_recent",
+                                      "likely_kind",
+                                      "state_reason",
+                                      "camera",
+                                      "reading_sigma_gon"};
 
 std::string with_sigma(const json& r, const char* key, const char* sigma_key, int decimals, bool plus = false) {
   const auto v = number(r, key);
@@ -158,7 +165,24 @@ std::vector<KeyValue> state_rows(const MeasurementJournal& j, const MeasurementA
   std::vector<KeyValue> rows;
   add(rows, "state", state_words(text(r, "state")));
   add(rows, "reason", text(r, "reason"));
+  add(rows, "why", text(r, "state_reason"));
   add(rows, "criterion", text(r, "criterion"));
+  // The fit's own checks against the data (docs/fitter.md): chi-square of the residuals
+  // against the readout's sigma, the inflation of sigma for correlated residuals, the
+  // share of recent frames the robust loss rejected, and the kind the swing looks like.
+  if (const auto chi2 = number(r, "residual_chi2")) add(rows, "residual chi2/dof", fixed(*chi2, 2));
+  if (const auto inflation = number(r, "sigma_inflation")) {
+    add(rows, "sigma inflation", fixed(*inflation, 2) + " (correlated residuals widen the mean's sigma)");
+  }
+  if (const auto rejected = number(r, "rejected_recent"))
+    add(rows, "rejected recently", fixed(100.0 * *rejected, 1) + " %");
+  if (const auto stat = number(r, "mean_sigma_stat")) {
+    add(rows, "mean sigma parts",
+        "statistical " + fixed(*stat, 5) + " incr" +
+            (number(r, "mean_sigma_sys") ? ", systematic (scale) " + fixed(*number(r, "mean_sigma_sys"), 5) + " incr"
+                                         : ""));
+  }
+  add(rows, "looks like", text(r, "likely_kind"));
   if (a.converged_at_s) add(rows, "you may stop", "from t = " + duration_text(*a.converged_at_s) + " on");
   add(rows, "model adequacy", a.verdict);
   add(rows, "refit", a.refit_note);
@@ -206,8 +230,12 @@ std::vector<KeyValue> metadata_rows(const MeasurementJournal& j) {
   add(rows, "station", text(r, "station"));
   add(rows, "instrument", text(r, "instrument"));
   add(rows, "operator", text(r, "operator"));
-  add(rows, "note", text(r, "note"));
-  if (r.contains("notes")) add(rows, "notes", plain_text(r.at("notes")));
+  if (r.contains("notes") && r.at("notes").is_array()) {
+    for (const json& n : r.at("notes"))
+      add(rows, "note", text(n, "utc") + (text(n, "utc").empty() ? "" : ": ") + text(n, "text"));
+  } else {
+    add(rows, "note", text(r, "note"));
+  }
   add(rows, "alpha_s  scale zero", number(r, "alpha_s") ? with_sigma(r, "alpha_s", "alpha_s_sigma", 5) + " gon" : "");
   add(rows, "z  to the target", number(r, "z") ? with_sigma(r, "z", "z_sigma", 5) + " gon" : "");
   add(rows, "w1k  tracking", number(r, "w1k") ? with_sigma(r, "w1k", "w1k_sigma", 9) + " rad/s" : "");
@@ -216,6 +244,8 @@ std::vector<KeyValue> metadata_rows(const MeasurementJournal& j) {
   if (r.contains("scale")) add(rows, "scale config", plain_text(r.at("scale")));
   if (r.contains("pointer")) add(rows, "pointer config", plain_text(r.at("pointer")));
   if (const auto lat = number(r, "latitude_deg")) add(rows, "latitude", fixed(*lat, 5) + " deg");
+  if (const auto reading = number(r, "reading_sigma_gon")) add(rows, "reading sigma", fixed(*reading, 5) + " gon");
+  if (r.contains("camera")) add(rows, "camera", plain_text(r.at("camera")));
   add(rows, "gyrod release", text(j.header, "release"));
   add(rows, "started (UTC)", text(r, "started"));
   add(rows, "ended (UTC)", text(r, "ended"));

@@ -118,7 +118,9 @@ void add_measurement_pages(ReportDocument& document, std::shared_ptr<const Measu
              if (y + style::kLineGapPt * static_cast<double>(shown.size() + 2) > bottom) break;
              shown.push_back(e);
            }
-           if (shown.size() < events.size()) {
+           if (shown.empty()) {
+             shown.push_back({"...", std::to_string(events.size()) + " in the journal (no room on this page)"});
+           } else if (shown.size() < events.size()) {
              shown.back() = {"...", std::to_string(events.size() - shown.size() + 1) + " more in the journal"};
            }
            draw_key_values(cr, kMarginPt, y, style::kContentWidthPt, kKey, shown);
