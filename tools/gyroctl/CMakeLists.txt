@@ -25,6 +25,7 @@ add_library(gyroctl_client STATIC
   terminal_screen.cpp
   text_format.cpp
   trace_plot.cpp
+  usage_hints.cpp
   watch_view.cpp
 )
 gyrod_target_defaults(gyroctl_client)

@@ -2,10 +2,13 @@
 // `gyroctl --help` and `gyroctl <subcommand> --help`.
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "daemon/protocol.hpp"
 #include "tools/gyroctl/subcommands.hpp"
+#include "tools/gyroctl/usage_hints.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -23,6 +26,9 @@ int main(int argc, char** argv) {
       "gyrod's socket: --socket PATH on each subcommand, or $GYROD_SOCKET (default /run/gyrod/gyrod.sock).\n"
       "Exit status: 0 done, 1 gyrod refused or cannot be reached, 2 bad arguments or input. docs/gyroctl.md"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "gyroctl " + std::string(gyrod::daemon::kRelease) + " (protocol " +
+                                        std::to_string(gyrod::daemon::kProtoMajor) + "." +
+                                        std::to_string(gyrod::daemon::kProtoMinor) + ")");
   gyrod::tools::gyroctl::add_watch_command(app);
   gyrod::tools::gyroctl::add_status_command(app);
   gyrod::tools::gyroctl::add_start_command(app);
@@ -40,17 +46,21 @@ int main(int argc, char** argv) {
     return e.get_exit_code();  // a subcommand ran and failed: it has said why
   } catch (const CLI::ParseError& e) {
     // Bad arguments: exit 2 like other bad input (CLI11's own codes are 100+), with the
-    // subcommand's help named so that its examples are one command away.
+    // subcommand's help named so that its examples are one command away, and "did you
+    // mean" for a near miss of whatever subcommands and options are registered.
+    const std::string hints =
+        gyrod::tools::gyroctl::usage_hints(app, std::vector<std::string>(argv + 1, argv + argc), e.what());
     std::string command = "gyroctl";
     for (const CLI::App* sub = &app; !sub->get_subcommands().empty();) {
       sub = sub->get_subcommands().front();
       command += " " + sub->get_name();
     }
     if (command == "gyroctl" && argc > 1 && argv[1][0] != '-') {
-      std::cerr << "gyroctl: no subcommand '" << argv[1] << "'\nThe subcommands: gyroctl --help\n";
+      std::cerr << (hints.empty() ? "gyroctl: no subcommand '" + std::string(argv[1]) + "'\n" : hints)
+                << "The subcommands: gyroctl --help\n";
       return 2;
     }
-    std::cerr << "gyroctl: " << e.what() << "\nUsage and examples: " << command << " --help\n";
+    std::cerr << "gyroctl: " << e.what() << '\n' << hints << "Usage and examples: " << command << " --help\n";
     return 2;
   }
   return 0;
