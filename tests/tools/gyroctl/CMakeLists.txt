@@ -29,3 +29,9 @@ add_test(NAME tools.gyroctl_report
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gyroctl_report_test.py
           $<TARGET_FILE:gyroctl> $<TARGET_FILE:gyrod> ${GYROD_SOURCE_DIR})
 set_tests_properties(tools.gyroctl_report PROPERTIES LABELS "tools" TIMEOUT 300)
+
+# "did you mean" and the decimal-comma hint (issue 15), on a made-up command line.
+gyrod_add_gtest(tools_gyroctl_usage_hints_test SOURCES usage_hints_test.cpp LIBS gyroctl_client)
+add_test(NAME tools.gyroctl_version COMMAND gyroctl --version)
+set_tests_properties(tools.gyroctl_version PROPERTIES LABELS "tools"
+  PASS_REGULAR_EXPRESSION "^gyroctl ${PROJECT_VERSION} \\(protocol [0-9]+\\.[0-9]+\\)\n$")
