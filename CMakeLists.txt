@@ -41,6 +41,7 @@ add_subdirectory(codec)
 add_subdirectory(sim)
 add_subdirectory(capture)
 add_subdirectory(config)
+add_subdirectory(link)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 

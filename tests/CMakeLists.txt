@@ -40,6 +40,7 @@ add_subdirectory(core)
 add_subdirectory(codec)
 add_subdirectory(capture)
 add_subdirectory(config)
+add_subdirectory(link)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 
