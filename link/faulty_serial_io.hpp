@@ -14,13 +14,13 @@
 namespace gyrod::link {
 
 struct SerialFaults {
-  double eintr = 0.0;        ///< probability that a call fails with EINTR first
-  double eagain = 0.0;       ///< probability that a read or write says EAGAIN
-  double short_io = 0.0;     ///< probability that a read or write moves a single byte
-  double write_eio = 0.0;    ///< probability that a write fails with EIO
-  int open_errno = 0;        ///< open fails with this errno (0: passes)
-  int tcsetattr_errno = 0;   ///< tcsetattr fails with this errno (0: passes)
-  bool keep_baud = false;    ///< tcsetattr "succeeds" but the speed read back stays B9600
+  double eintr = 0.0;       ///< probability that a call fails with EINTR first
+  double eagain = 0.0;      ///< probability that a read or write says EAGAIN
+  double short_io = 0.0;    ///< probability that a read or write moves a single byte
+  double write_eio = 0.0;   ///< probability that a write fails with EIO
+  int open_errno = 0;       ///< open fails with this errno (0: passes)
+  int tcsetattr_errno = 0;  ///< tcsetattr fails with this errno (0: passes)
+  bool keep_baud = false;   ///< tcsetattr "succeeds" but the speed read back stays B9600
   std::uint64_t seed = 1;
 };
 

@@ -180,8 +180,8 @@ LinkState GeocomClient::connect_if_due() {
     schedule_reconnect();
     const std::string why = x.status == CallStatus::timeout
                                 ? "no answer to COM_NullProc within " + seconds_text(settings_.reply_timeout)
-                                : x.status == CallStatus::garbage ? "an answer that is not GeoCOM (" + x.problem + ")"
-                                                                  : "COM_NullProc failed: " + x.problem;
+                            : x.status == CallStatus::garbage ? "an answer that is not GeoCOM (" + x.problem + ")"
+                                                              : "COM_NullProc failed: " + x.problem;
     set_problem(settings_.device + " opened, but " + why + ": is the instrument on, its interface set to GeoCOM at " +
                     std::to_string(settings_.baud) + " baud?",
                 LogLevel::warning);

@@ -107,7 +107,10 @@ ParsedReply parse_reply(std::string_view line) {
   if (!rc) return {std::nullopt, "has no return code after ':'"};
   r.rc = *rc;
   if (comma != std::string_view::npos) {
-    auto values = split_values(body.substr(comma + 1));
+    // Nothing after the comma is one empty value (a reply's empty string field).
+    const std::string_view text = body.substr(comma + 1);
+    auto values =
+        text.empty() ? std::optional<std::vector<std::string>>(std::vector<std::string>{""}) : split_values(text);
     if (!values) return {std::nullopt, "has an unterminated string"};
     r.values = std::move(*values);
   }

@@ -6,14 +6,14 @@
 
 namespace gyrod::link::geocom::rpc {
 
-inline constexpr unsigned kComNullProc = 0;               ///< is anybody there
-inline constexpr unsigned kTmcGetAngle5 = 2107;           ///< (inclination mode) -> Hz, V [rad]
-inline constexpr unsigned kCsvGetInstrumentNo = 5003;     ///< -> serial number
-inline constexpr unsigned kCsvGetInstrumentName = 5004;   ///< -> "name"
-inline constexpr unsigned kCsvGetDeviceConfig = 5035;     ///< -> precision class, device type bits
-inline constexpr unsigned kMotStartController = 6001;     ///< (mode; 1: constant velocity)
-inline constexpr unsigned kMotStopController = 6002;      ///< (mode; 0: slow down normally)
-inline constexpr unsigned kMotSetVelocity = 6004;         ///< (Hz, V velocity [rad/s], |v| <= 0.79)
+inline constexpr unsigned kComNullProc = 0;              ///< is anybody there
+inline constexpr unsigned kTmcGetAngle5 = 2107;          ///< (inclination mode) -> Hz, V [rad]
+inline constexpr unsigned kCsvGetInstrumentNo = 5003;    ///< -> serial number
+inline constexpr unsigned kCsvGetInstrumentName = 5004;  ///< -> "name"
+inline constexpr unsigned kCsvGetDeviceConfig = 5035;    ///< -> precision class, device type bits
+inline constexpr unsigned kMotStartController = 6001;    ///< (mode; 1: constant velocity)
+inline constexpr unsigned kMotStopController = 6002;     ///< (mode; 0: slow down normally)
+inline constexpr unsigned kMotSetVelocity = 6004;        ///< (Hz, V velocity [rad/s], |v| <= 0.79)
 
 inline constexpr long kInclinationAuto = 1;       ///< TMC_INCLINE_PRG: the instrument decides
 inline constexpr long kControllerVelocity = 1;    ///< MOT_MODE: MOT_OCONST

@@ -44,8 +44,8 @@ struct SimulatedStation::Pending {
 };
 
 struct SimulatedStation::Counters {
-  std::atomic<std::uint64_t> requests{0}, replies{0}, timeouts{0}, garbage{0}, busy{0}, errors{0}, late{0},
-      warnings{0}, unplugs{0}, bad_requests{0}, angle_readings{0};
+  std::atomic<std::uint64_t> requests{0}, replies{0}, timeouts{0}, garbage{0}, busy{0}, errors{0}, late{0}, warnings{0},
+      unplugs{0}, bad_requests{0}, angle_readings{0};
 };
 
 SimulatedStation::SimulatedStation(StationSimSettings settings, Alidade& alidade)
@@ -138,8 +138,8 @@ void SimulatedStation::replug() {
 
 StationSimStats SimulatedStation::stats() const {
   const Counters& c = *counters_;
-  return {c.requests.load(), c.replies.load(),   c.timeouts.load(), c.garbage.load(),
-          c.busy.load(),     c.errors.load(),    c.late.load(),     c.warnings.load(),
+  return {c.requests.load(), c.replies.load(),      c.timeouts.load(),      c.garbage.load(),
+          c.busy.load(),     c.errors.load(),       c.late.load(),          c.warnings.load(),
           c.unplugs.load(),  c.bad_requests.load(), c.angle_readings.load()};
 }
 
@@ -203,7 +203,11 @@ void SimulatedStation::on_request(const std::string& line, Clock::time_point now
   if (u < (edge += f.garbage)) {
     counters_->garbage.fetch_add(1);
     pending_.push_back({now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)),
-                        false, {}, "", {}, garbage_reply(request)});
+                        false,
+                        {},
+                        "",
+                        {},
+                        garbage_reply(request)});
     return;
   }
   const char* fault = kFaultNone;

@@ -34,7 +34,8 @@ StationFaults parse_station_faults(std::string_view text) {
     if (item.substr(0, 7) == "unplug@") {
       const std::string_view spec = item.substr(7);
       const std::size_t colon = spec.find(':');
-      if (colon == std::string_view::npos) throw InputError("station faults: \"" + std::string(item) + "\"; " + kGrammar);
+      if (colon == std::string_view::npos)
+        throw InputError("station faults: \"" + std::string(item) + "\"; " + kGrammar);
       UnplugFault u;
       u.after_requests = static_cast<std::uint64_t>(number(spec.substr(0, colon), item));
       u.seconds = number(spec.substr(colon + 1), item);
@@ -42,7 +43,8 @@ StationFaults parse_station_faults(std::string_view text) {
       continue;
     }
     const std::size_t equals = item.find('=');
-    if (equals == std::string_view::npos) throw InputError("station faults: \"" + std::string(item) + "\"; " + kGrammar);
+    if (equals == std::string_view::npos)
+      throw InputError("station faults: \"" + std::string(item) + "\"; " + kGrammar);
     const std::string_view key = item.substr(0, equals);
     const double p = number(item.substr(equals + 1), item);
     if (p > 1.0) throw InputError("station faults: \"" + std::string(item) + "\" is not a probability in [0, 1]");

@@ -20,13 +20,13 @@ struct ClassAccuracy {
 
 // TPS_DEVICE_CLASS -> angle accuracy, as GeoCOM's reference lists the classes.
 constexpr std::array kClassAccuracy = {
-    ClassAccuracy{0, 3.0},   ClassAccuracy{1, 1.5},   ClassAccuracy{2, 1.0},   ClassAccuracy{100, 2.0},
-    ClassAccuracy{101, 3.0}, ClassAccuracy{102, 5.0}, ClassAccuracy{103, 1.0}, ClassAccuracy{200, 2.0},
-    ClassAccuracy{201, 3.0}, ClassAccuracy{202, 5.0}, ClassAccuracy{203, 1.0}, ClassAccuracy{300, 0.5},
-    ClassAccuracy{301, 1.0}, ClassAccuracy{350, 0.5}, ClassAccuracy{500, 1.0}, ClassAccuracy{501, 2.0},
-    ClassAccuracy{502, 3.0}, ClassAccuracy{503, 5.0}, ClassAccuracy{504, 6.0}, ClassAccuracy{505, 7.0},
+    ClassAccuracy{0, 3.0},    ClassAccuracy{1, 1.5},   ClassAccuracy{2, 1.0},   ClassAccuracy{100, 2.0},
+    ClassAccuracy{101, 3.0},  ClassAccuracy{102, 5.0}, ClassAccuracy{103, 1.0}, ClassAccuracy{200, 2.0},
+    ClassAccuracy{201, 3.0},  ClassAccuracy{202, 5.0}, ClassAccuracy{203, 1.0}, ClassAccuracy{300, 0.5},
+    ClassAccuracy{301, 1.0},  ClassAccuracy{350, 0.5}, ClassAccuracy{500, 1.0}, ClassAccuracy{501, 2.0},
+    ClassAccuracy{502, 3.0},  ClassAccuracy{503, 5.0}, ClassAccuracy{504, 6.0}, ClassAccuracy{505, 7.0},
     ClassAccuracy{506, 10.0}, ClassAccuracy{600, 1.0}, ClassAccuracy{601, 2.0}, ClassAccuracy{602, 3.0},
-    ClassAccuracy{603, 4.0}, ClassAccuracy{604, 5.0},
+    ClassAccuracy{603, 4.0},  ClassAccuracy{604, 5.0},
 };
 
 double gon_of_rad(double rad) {
@@ -81,7 +81,8 @@ InstrumentInfo TotalStation::identify() {
       info.precision_class = static_cast<int>(*c);
       info.accuracy_arcsec = class_accuracy_arcsec(info.precision_class.value());
     }
-    if (const auto type = geocom::parse_integer(config.values[1])) info.motorised = (*type & rpc::kDeviceMotorised) != 0;
+    if (const auto type = geocom::parse_integer(config.values[1]))
+      info.motorised = (*type & rpc::kDeviceMotorised) != 0;
   }
   return info;
 }

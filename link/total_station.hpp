@@ -28,11 +28,11 @@ struct AngleResult {
 };
 
 struct InstrumentInfo {
-  std::string name;                      ///< CSV_GetInstrumentName, e.g. "TS30"
-  std::optional<long long> serial;       ///< CSV_GetInstrumentNo
-  std::optional<int> precision_class;    ///< TPS_DEVICE_CLASS of CSV_GetDeviceConfig
-  std::optional<double> accuracy_arcsec; ///< the class's angle accuracy (ISO 17123-3, its spec)
-  std::optional<bool> motorised;         ///< TPS_DEVICE_MOT in the device type
+  std::string name;                       ///< CSV_GetInstrumentName, e.g. "TS30"
+  std::optional<long long> serial;        ///< CSV_GetInstrumentNo
+  std::optional<int> precision_class;     ///< TPS_DEVICE_CLASS of CSV_GetDeviceConfig
+  std::optional<double> accuracy_arcsec;  ///< the class's angle accuracy (ISO 17123-3, its spec)
+  std::optional<bool> motorised;          ///< TPS_DEVICE_MOT in the device type
 };
 
 /// The angle accuracy in arc seconds of a TPS device precision class (GeoCOM's

@@ -1,13 +1,14 @@
 // GeoCOM's framing: every reply shape, bad replies, the line assembler, return codes,
 // the procedures' names and the precision classes' accuracies.
 
+#include "link/geocom_codec.hpp"
+
 #include <array>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "link/geocom_codec.hpp"
 #include "link/geocom_return_codes.hpp"
 #include "link/geocom_rpc.hpp"
 #include "link/station_faults.hpp"
@@ -75,21 +76,21 @@ TEST(GeocomCodec, ParsesEveryReplyShape) {
 
 TEST(GeocomCodec, RefusesBadRepliesWithTheReason) {
   const char* bad[] = {
-      "",                          // empty
-      "%R1Q,0,0:0",                // a request echoed
-      "%R1p,0,0:0",                // wrong case
-      "R1P,0,0:0",                 // no %
-      "%R1P,0,0",                  // no ':'
-      "%R1P,x,0:0",                // non-digit communication code
-      "%R1P,0,0x:0",               // bad transaction id
-      "%R1P,0,0:",                 // no return code
-      "%R1P,0,0:abc",              // non-digit return code
-      "%R1P,0,0:99999999",         // too long a code
-      "%R1P,0,0:70000",            // beyond 16 bits
-      "%R1P,0,0,0:0",              // three header fields
-      "%R1P,0,0:0,\"unterminated", // unterminated string
-      "%R1P,0,0:0,\x01\x02",       // control bytes
-      "%R1P,-1,0:0",               // a sign
+      "",                           // empty
+      "%R1Q,0,0:0",                 // a request echoed
+      "%R1p,0,0:0",                 // wrong case
+      "R1P,0,0:0",                  // no %
+      "%R1P,0,0",                   // no ':'
+      "%R1P,x,0:0",                 // non-digit communication code
+      "%R1P,0,0x:0",                // bad transaction id
+      "%R1P,0,0:",                  // no return code
+      "%R1P,0,0:abc",               // non-digit return code
+      "%R1P,0,0:99999999",          // too long a code
+      "%R1P,0,0:70000",             // beyond 16 bits
+      "%R1P,0,0,0:0",               // three header fields
+      "%R1P,0,0:0,\"unterminated",  // unterminated string
+      "%R1P,0,0:0,\x01\x02",        // control bytes
+      "%R1P,-1,0:0",                // a sign
   };
   for (const char* line : bad) {
     const ParsedReply r = parse_reply(line);
