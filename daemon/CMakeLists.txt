@@ -21,6 +21,7 @@ add_library(gyrod_daemon STATIC
   measurement_ids.cpp
   measurement_annotation.cpp
   measurement_context.cpp
+  fit_feed.cpp
   measurement_pipeline.cpp
   measurement_set.cpp
   output_buffer.cpp

@@ -34,8 +34,6 @@ std::optional<double> sigma_of(const std::optional<core::fit::ParameterEstimate>
   return p->sigma;
 }
 
-constexpr double kUnknownSigma = std::numeric_limits<double>::quiet_NaN();
-
 std::optional<double> finite(double x) {
   if (!std::isfinite(x)) return std::nullopt;
   return x;
@@ -208,9 +206,7 @@ StepResult MeasurementPipeline::next(std::chrono::milliseconds timeout, Pipeline
     if (!first_timestamp_s_) first_timestamp_s_ = timestamp_s;
     const double t_s = timestamp_s - *first_timestamp_s_;
     record.t_s = t_s;
-    if (record.position_incr) {
-      // The readout's own sigma: the fit's checks compare the residuals with it.
-      fitter_->add_sample(t_s, *record.position_incr, record.position_sigma_incr.value_or(kUnknownSigma));
+    if (feed_.add(readout_, reading_, t_s, *fitter_)) {
       if (const auto& event = fitter_->estimate().event) out.fit_event = to_event_record(*event, record.seq);
     }
     fill_fit(record);
@@ -285,9 +281,7 @@ void MeasurementPipeline::fill_fit(FrameRecord& record) const {
 void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {
   fitter_.emplace(
       fit_config(setup, config_.source.kind == config::SourceConfig::Kind::sim ? config_.sim.fps : config_.camera.fps));
-  // The systematic part of sigma_b from the readout (its scale map's uncertainty at the
-  // mean) is not connected yet: 0, so mean_sigma_sys is 0 and the total the statistical.
-  fitter_->set_systematic_sigma_incr(0.0);
+  feed_.reset(*fitter_);
   first_timestamp_s_.reset();
   readout_.reset();
   scale_checked_ = false;

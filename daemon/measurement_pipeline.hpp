@@ -19,6 +19,7 @@
 #include "capture/open_capture.hpp"
 #include "core/fit/incremental_fitter.hpp"
 #include "core/readout/pointer_readout.hpp"
+#include "daemon/fit_feed.hpp"
 #include "daemon/pipeline.hpp"
 
 namespace gyrod::daemon {
@@ -69,6 +70,7 @@ class MeasurementPipeline final : public Pipeline {
   std::optional<double> first_timestamp_s_;
   double last_timestamp_s_ = 0.0;
   bool have_last_timestamp_ = false;
+  FitFeed feed_;
   bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
   int wrong_size_cols_ = -1;    ///< the frame size last reported as unreadable
   int wrong_size_rows_ = -1;

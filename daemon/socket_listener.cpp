@@ -13,16 +13,11 @@
 
 #include "core/error.hpp"
 #include "daemon/log.hpp"
+#include "daemon/octal_mode.hpp"
 
 namespace gyrod::daemon {
 
 namespace {
-
-std::string octal(unsigned mode) {
-  char text[8];
-  std::snprintf(text, sizeof text, "%04o", mode & 07777u);
-  return text;
-}
 
 sockaddr_un address_of(const std::string& path) {
   sockaddr_un address{};
@@ -78,7 +73,7 @@ void check_socket_directory(const std::string& directory) {
                      "(systemd's RuntimeDirectory=gyrod does)");
   }
   if ((st.st_mode & 0027u) != 0) {
-    throw InputError("socket directory " + directory + " has mode " + octal(st.st_mode) +
+    throw InputError("socket directory " + directory + " has mode " + octal_mode(st.st_mode) +
                      ": writable by its group or accessible to others; chmod 0750 it "
                      "(systemd: RuntimeDirectoryMode=0750)");
   }
@@ -132,7 +127,7 @@ SocketListener::SocketListener(const config::SocketConfig& config) : path_(confi
   }
   if (::chmod(path_.c_str(), static_cast<mode_t>(config.mode)) != 0) throw SystemError("chmod " + path_, errno);
   if (::listen(fd_.get(), 64) != 0) throw SystemError("listen " + path_, errno);
-  log::info("listening on %s (mode %s%s%s)", path_.c_str(), octal(config.mode).c_str(),
+  log::info("listening on %s (mode %s%s%s)", path_.c_str(), octal_mode(config.mode).c_str(),
             config.group.empty() ? "" : ", group ", config.group.c_str());
 }
 

@@ -8,18 +8,13 @@
 #include <unistd.h>
 
 #include "core/error.hpp"
+#include "daemon/octal_mode.hpp"
 
 namespace gyrod::daemon {
 
 namespace {
 
 constexpr int kDirectoryFlags = O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC;
-
-std::string octal(unsigned mode) {
-  char text[8];
-  std::snprintf(text, sizeof text, "%04o", mode & 07777u);
-  return text;
-}
 
 // The checks of an opened directory; `path` names it in the message.
 void check_directory(int fd, const std::string& path) {
@@ -32,7 +27,7 @@ void check_directory(int fd, const std::string& path) {
                      "journal.directory");
   }
   if ((st.st_mode & 0027u) != 0) {
-    throw InputError(path + " has mode " + octal(st.st_mode) +
+    throw InputError(path + " has mode " + octal_mode(st.st_mode) +
                      ": writable by its group or accessible to others, who could swap gyrod's files; chmod 0750 "
                      "it (systemd: StateDirectoryMode=0750)");
   }

@@ -45,6 +45,7 @@
 #include "core/fit/incremental_fitter.hpp"
 #include "core/readout/pointer_readout.hpp"
 #include "core/readout/scale_calibration.hpp"
+#include "daemon/fit_feed.hpp"
 #include "daemon/pipeline_settings.hpp"
 #include "sim/measurement_simulator.hpp"
 
@@ -71,13 +72,13 @@ struct Chain {
   PointerReadout readout;
   PointerReading reading;
   IncrementalFitter fitter;
+  gyrod::daemon::FitFeed feed;
 };
 
 // The surveyor's configuration: [scale] (proposed by calibrate_scale, or the truth), the
 // pointer rows and polarity they set, everything else gyrod's defaults; mapped by the
 // daemon's own functions so that new keys and defaults (e.g. scale.mode) arrive here
-// unchanged. A key the surveyor would paste from gyroctl calibrate-scale's proposal
-// (e.g. scale.tick_rows, once the config has it) belongs here too.
+// unchanged (scale.mode "ticks" by default, scale.tick_rows found in the first frame).
 Chain make_chain(const gyrod::core::readout::ScaleConfig& scale, const gyrod::sim::SceneParams& scene,
                  gyrod::config::MeasurementKind kind, double fps) {
   gyrod::config::Config config;
@@ -93,19 +94,17 @@ Chain make_chain(const gyrod::core::readout::ScaleConfig& scale, const gyrod::si
   gyrod::daemon::MeasurementSetup setup{{}, config.fit.of(kind), config.fit.target_sigma_incr, config.fit.robust};
   setup.info.kind = kind;
   return Chain{PointerReadout(gyrod::daemon::readout_config(config)), PointerReading{},
-               IncrementalFitter(gyrod::daemon::fit_config(setup, fps))};
+               IncrementalFitter(gyrod::daemon::fit_config(setup, fps)), gyrod::daemon::FitFeed{}};
 }
 
 // ONE frame through gyrod's chain, as daemon/measurement_pipeline.cpp runs it (fill_reading,
-// then next()): the readout, then the fit with the reading's position when there is one.
+// then next()): the readout, then the fit through daemon::FitFeed, as gyrod feeds it.
 // This is the function to update when the readout or the fit change what they take or
 // give (issue 11: the tick-referenced scale, the fit's self-checks). At the end of a
 // measurement gyrod calls chain.fitter.final_summary().
 void run_chain_frame(Chain& chain, const cv::Mat& frame, double t_s) {
   chain.readout.process(frame, chain.reading);
-  if (chain.reading.ok()) {
-    chain.fitter.add_sample(t_s, chain.reading.position_incr);
-  }
+  chain.feed.add(chain.readout, chain.reading, t_s, chain.fitter);  // as MeasurementPipeline does
 }
 
 // ---- scenes -------------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 // gyrod's own pipeline into the results store, and the measurement set for gyroctl north
 // (docs/gyroctl.md, "evaluate"). No gyrod needs to run.
 #include <cerrno>
+#include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "daemon/measurement_set.hpp"
 #include "daemon/protocol.hpp"
 #include "daemon/record_serializer.hpp"
+#include "daemon/utc_time.hpp"
 #include "tools/gyroctl/command_support.hpp"
 #include "tools/gyroctl/export_roles.hpp"
 #include "tools/gyroctl/measurement_text.hpp"
@@ -43,15 +45,6 @@ struct EvaluateOptions {
   bool quiet = false;
   bool verbose = false;
 };
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
 
 json summary_json(const daemon::SummaryRecord& s) {
   daemon::JsonWriter w;
@@ -160,7 +153,7 @@ int run_evaluate(const EvaluateOptions& o) {
   w.end_object();
   const json reply = json::parse(w.view());
   json out = reply.at("set");
-  out["meta"]["exported_utc"] = utc_now();
+  out["meta"]["exported_utc"] = daemon::utc_iso8601(std::chrono::system_clock::now());
   out["meta"]["exported_by"] = "gyroctl evaluate " + o.setup;
   out["meta"]["gyrod"] = std::string(daemon::kRelease);
   const std::string text = out.dump(2) + "\n";

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "daemon/utc_time.hpp"
 #include "tools/gyroctl/command_support.hpp"
 #include "tools/gyroctl/export_roles.hpp"
 #include "tools/gyroctl/gyrod_client.hpp"
@@ -31,15 +32,6 @@ struct ExportOptions {
   bool allow_mixed_scale = false;
   bool json = false;
 };
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
 
 // Written whole or not at all: a partial file never sits under FILE's name.
 void write_file(const std::string& path, const std::string& text, bool force) {
@@ -78,7 +70,7 @@ int run_export(const ExportOptions& o) {
   }
   nlohmann::json set = reply.at("set");
   nlohmann::json& meta = set["meta"];
-  meta["exported_utc"] = utc_now();
+  meta["exported_utc"] = daemon::utc_iso8601(std::chrono::system_clock::now());
   meta["exported_by"] = "gyroctl export";
   meta["gyrod"] = client.version().value("release", "");
   const std::string text = set.dump(2) + "\n";

@@ -58,8 +58,8 @@ void only_known(const toml::table& table, const Keys& known, const fs::path& fil
   }
 }
 
-std::optional<double> number(const toml::table& t, std::string_view key, double min, double max, const fs::path& file,
-                             const std::string& owner, std::string_view unit) {
+std::optional<double> setup_number(const toml::table& t, std::string_view key, double min, double max,
+                                   const fs::path& file, const std::string& owner, std::string_view unit) {
   const toml::node* n = t.get(key);
   if (n == nullptr) return std::nullopt;
   const auto v = n->value<double>();
@@ -81,8 +81,8 @@ std::optional<std::string> text(const toml::table& t, std::string_view key, cons
 
 std::optional<Reading> reading(const toml::table& t, std::string_view key, std::string_view sigma_key, double max,
                                const fs::path& file, const std::string& owner, std::string_view unit) {
-  const auto value = number(t, key, 0.0, max, file, owner, unit);
-  const auto sigma = number(t, sigma_key, 0.0, 1e6, file, owner, unit);
+  const auto value = setup_number(t, key, 0.0, max, file, owner, unit);
+  const auto sigma = setup_number(t, sigma_key, 0.0, 1e6, file, owner, unit);
   if (value && max == 400.0 && *value >= 400.0) {
     throw InputError(file.string() + ": " + owner + std::string(key) + " must be below 400 gon");
   }
@@ -149,8 +149,9 @@ Setup read_setup_file(const fs::path& file, const std::optional<config::Config>&
   config::Config start = base                ? *base
                          : setup.config_file ? config::load_config_file(*setup.config_file)
                                              : config::Config{};
-  if (const auto lat = number(root, "latitude_deg", -90.0, 90.0, file, "", "deg")) start.site.latitude_deg = lat;
-  if (const auto s = number(root, "reading_sigma_gon", 0.0, 1.0, file, "", "gon")) start.site.reading_sigma_gon = *s;
+  if (const auto lat = setup_number(root, "latitude_deg", -90.0, 90.0, file, "", "deg")) start.site.latitude_deg = lat;
+  if (const auto s = setup_number(root, "reading_sigma_gon", 0.0, 1.0, file, "", "gon"))
+    start.site.reading_sigma_gon = *s;
 
   const toml::node* list = root.get("measurement");
   if (list == nullptr || !list->is_array_of_tables() || list->as_array()->empty()) {

@@ -15,7 +15,7 @@ using testing::config_for;
 using testing::scene_preset;
 
 // Clean scene: the pointer's own bound is ~0.0027 px; the tick scale may add a little.
-constexpr double kCleanTolerancePx = 0.012;
+constexpr double kTickCleanTolerancePx = 0.012;
 
 struct Camera {
   PointerReadout readout;
@@ -47,7 +47,7 @@ TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
     const PointerReading r = run.at(scene, u, 0.0);
     ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
     EXPECT_EQ(r.scale_mode, ScaleMode::ticks);
-    EXPECT_NEAR(r.position_incr, u, kCleanTolerancePx / scene.scale.px_per_incr) << i;
+    EXPECT_NEAR(r.position_incr, u, kTickCleanTolerancePx / scene.scale.px_per_incr) << i;
     EXPECT_GT(r.sigma_incr, 0.0);
     EXPECT_LT(r.sigma_incr, 0.01 / scene.scale.px_per_incr);
     EXPECT_NEAR(r.camera_shift_px, 0.0, 0.01);
@@ -75,12 +75,12 @@ TEST(TickScale, AKnockedCameraDoesNotMoveTheReading) {
     const PointerReading l = linear.at(scene, u, shift);
     if (i < reference) continue;
     ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
-    EXPECT_NEAR(r.position_incr, u, kCleanTolerancePx / scene.scale.px_per_incr) << i;
+    EXPECT_NEAR(r.position_incr, u, kTickCleanTolerancePx / scene.scale.px_per_incr) << i;
     EXPECT_NEAR(r.camera_shift_px, shift, 0.01) << i;
     EXPECT_EQ(r.camera_moved, shift > 0.0);
     ASSERT_TRUE(l.ok());
     // The linear scale sees the knock as a jump of the gyro; it reports the same shift.
-    EXPECT_NEAR(l.position_incr, u + shift / scene.scale.px_per_incr, kCleanTolerancePx / scene.scale.px_per_incr);
+    EXPECT_NEAR(l.position_incr, u + shift / scene.scale.px_per_incr, kTickCleanTolerancePx / scene.scale.px_per_incr);
     EXPECT_NEAR(l.camera_shift_px, shift, 0.01) << i;
   }
 }
@@ -95,7 +95,7 @@ TEST(TickScale, FollowsADriftingCamera) {
     const PointerReading r = run.at(scene, u, shift);
     if (i < reference) continue;
     ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
-    EXPECT_NEAR(r.position_incr, u, kCleanTolerancePx / scene.scale.px_per_incr) << i;
+    EXPECT_NEAR(r.position_incr, u, kTickCleanTolerancePx / scene.scale.px_per_incr) << i;
     EXPECT_NEAR(r.camera_shift_px, shift, 0.01) << i;
   }
 }
@@ -132,7 +132,7 @@ TEST(TickScale, NoTicksFallsBackToTheLinearScaleAndSaysSo) {
   EXPECT_EQ(r.scale_mode, ScaleMode::linear);
   EXPECT_TRUE(std::isnan(r.camera_shift_px));
   EXPECT_NE(run.readout.tick_scale().state(), TickScaleState::ready);
-  EXPECT_NEAR(r.position_incr, 1.0, kCleanTolerancePx / scene.scale.px_per_incr);
+  EXPECT_NEAR(r.position_incr, 1.0, kTickCleanTolerancePx / scene.scale.px_per_incr);
 }
 
 TEST(TickScale, TheConfiguredZeroLabelsTheTicks) {
@@ -145,7 +145,7 @@ TEST(TickScale, TheConfiguredZeroLabelsTheTicks) {
   PointerReading r;
   for (int i = 0; i < config.shift.reference_frames + 2; ++i) r = run.at(scene, 2.0, 0.0);
   ASSERT_TRUE(r.ok()) << name(r.status);
-  EXPECT_NEAR(r.position_incr, 2.0, kCleanTolerancePx / scene.scale.px_per_incr);
+  EXPECT_NEAR(r.position_incr, 2.0, kTickCleanTolerancePx / scene.scale.px_per_incr);
   EXPECT_NEAR(run.readout.tick_scale().zero_offset_px(), 0.4 * scene.scale.px_per_incr, 0.02);
 }
 

@@ -1,0 +1,46 @@
+#include "daemon/fit_feed.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace gyrod::daemon {
+
+namespace {
+
+// The map's sigma moves with the mean, slowly: every this many samples (a few
+// derivatives of the map each time: bounded work, but not needed per frame).
+constexpr std::int64_t kSystematicCadence = 25;
+
+}  // namespace
+
+void FitFeed::reset(core::fit::IncrementalFitter& fitter) {
+  samples_ = 0;
+  fitter.set_systematic_sigma_incr(0.0);
+}
+
+bool FitFeed::add(const core::readout::PointerReadout& readout, const core::readout::PointerReading& reading,
+                  double t_s, core::fit::IncrementalFitter& fitter) {
+  if (!reading.ok() || !std::isfinite(reading.position_incr)) return false;
+  const double sigma_incr =
+      std::isfinite(reading.sigma_incr) ? reading.sigma_incr : std::numeric_limits<double>::quiet_NaN();
+  fitter.add_sample(t_s, reading.position_incr, sigma_incr);
+  update_systematic_sigma(readout, fitter);
+  return true;
+}
+
+void FitFeed::update_systematic_sigma(const core::readout::PointerReadout& readout,
+                                      core::fit::IncrementalFitter& fitter) {
+  // Taken at the running mean: the map is smooth over one swing, and its error there is
+  // what the swing's mean inherits. Ticks mode only (a linear scale says 0: exact by
+  // definition, its error is the calibration's); NaN (scale not ready): the last stays.
+  if (samples_++ % kSystematicCadence != 0) return;
+  const auto& mean = fitter.estimate().mean_incr;
+  if (!mean) {
+    samples_ = 0;  // try again with the next sample
+    return;
+  }
+  const double sigma_incr = readout.scale_sigma_incr(mean->value);
+  if (std::isfinite(sigma_incr) && sigma_incr >= 0.0) fitter.set_systematic_sigma_incr(sigma_incr);
+}
+
+}  // namespace gyrod::daemon

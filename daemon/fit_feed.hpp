@@ -1,0 +1,30 @@
+#pragma once
+// How a frame's reading goes into the oscillation fit, in one place: MeasurementPipeline
+// and the trust bench (bench/trust) feed the fitter through it, so the bench measures
+// gyrod's own chain. The reading goes in with the readout's sigma (the fit's checks
+// compare the residuals with it), and the scale map's sigma at the running mean becomes
+// sigma_b's systematic part: no number of frames averages the scale's error away.
+
+#include <cstdint>
+
+#include "core/fit/incremental_fitter.hpp"
+#include "core/readout/pointer_reading.hpp"
+#include "core/readout/pointer_readout.hpp"
+
+namespace gyrod::daemon {
+
+class FitFeed {
+ public:
+  /// A new measurement (the fitter is new too): the systematic part starts at 0.
+  void reset(core::fit::IncrementalFitter& fitter);
+  /// Adds `reading` at `t_s` if it has a position; false if it has none.
+  bool add(const core::readout::PointerReadout& readout, const core::readout::PointerReading& reading, double t_s,
+           core::fit::IncrementalFitter& fitter);
+
+ private:
+  void update_systematic_sigma(const core::readout::PointerReadout& readout, core::fit::IncrementalFitter& fitter);
+
+  std::int64_t samples_ = 0;
+};
+
+}  // namespace gyrod::daemon
