@@ -99,11 +99,14 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   EXPECT_NEAR(summary.at("omega").get<double>(), params.signal.main.omega_rad_s,
               3.0 * summary.at("omega_sigma").get<double>());
   // Issue 11: mean_sigma is the total of its statistical and systematic parts (the
-  // readout's systematic part is not connected yet: 0); the state says why; a clean
-  // scene passes the fit's checks (the readout's sigma given to the fit).
+  // latter the tick map's uncertainty at the mean: present, and on a clean display well
+  // below the noise's part); the state says why; a clean scene passes the fit's checks
+  // (the readout's sigma given to the fit).
   ASSERT_TRUE(summary.contains("mean_sigma_stat") && summary.contains("mean_sigma_sys")) << summary.dump();
-  EXPECT_EQ(summary.at("mean_sigma_sys").get<double>(), 0.0);
-  EXPECT_DOUBLE_EQ(summary.at("mean_sigma_stat").get<double>(), sigma);
+  const double sys = summary.at("mean_sigma_sys").get<double>();
+  EXPECT_GT(sys, 0.0) << "the tick scale's sigma did not reach the fit";
+  EXPECT_LT(sys, 0.5 * summary.at("mean_sigma_stat").get<double>());
+  EXPECT_NEAR(std::hypot(summary.at("mean_sigma_stat").get<double>(), sys), sigma, 1e-12);
   EXPECT_EQ(summary.at("state"), "converged");
   EXPECT_THAT(summary.value("state_reason", ""), ::testing::StartsWith("converged: sigma_b"));
   ASSERT_TRUE(summary.contains("residual_chi2")) << summary.dump();
@@ -128,7 +131,8 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
 // readout that does not correct the step, an EVENT (on the stream and in the journal)
 // and "suspect" with the reason instead of a frozen "converged"; with one that does
 // (the tick-referenced scale), a converged mean that is right. Never a converged frame
-// whose mean is off by more than 5 sigma.
+// whose mean is off by more than 5 sigma. Read here through the linear scale, so that the
+// step reaches the fit (the ticks' correction: camera_motion_e2e_test.cpp).
 TEST_F(ShippedGyrod, ACameraKnockIsAnEventAndTheFitTurnsSuspect) {
   constexpr double kKnockS = 110.0;
   sim::SimulationParams params;
@@ -142,6 +146,13 @@ TEST_F(ShippedGyrod, ACameraKnockIsAnEventAndTheFitTurnsSuspect) {
   const std::string config =
       write_config(dir_.path(), params.scene,
                    "[measurement]\nkind = \"tape-zero\"\n[journal]\ndirectory = \"" + (dir_ / "state") + "\"\n");
+  {
+    std::string text = testing::read_file(config);
+    const std::size_t at = text.find("[scale]\n");
+    ASSERT_NE(at, std::string::npos) << text;
+    text.insert(at + 8, "mode = \"linear\"\n");
+    std::ofstream(config) << text;
+  }
   ChildProcess gyrod(kShipped,
                      {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout", "--journal"}, {},
                      dir_ / "gyrod");
@@ -181,8 +192,7 @@ TEST_F(ShippedGyrod, ACameraKnockIsAnEventAndTheFitTurnsSuspect) {
   ASSERT_FALSE(late.empty());
   EXPECT_LT(worst_converged_z, 5.0) << "a converged mean more than 5 sigma off";
   const double step_incr = params.scene.camera_step_px / params.scene.scale.px_per_incr;
-  const bool readout_corrects_the_step = std::abs(offset_after_sum / after) < 0.25 * step_incr;
-  if (readout_corrects_the_step) return;  // the honest converged mean is checked above
+  ASSERT_GT(std::abs(offset_after_sum / after), 0.5 * step_incr) << "the linear scale moved with the display";
 
   // The readout moved with the display: the frames after the knock do not fit.
   ASSERT_FALSE(events.empty()) << "no EVENT: the knock passed in silence";
