@@ -18,7 +18,7 @@ MeasurementContext measurement_context(const config::Config& config, const nlohm
   c.latitude_deg = config.site.latitude_deg;
   c.reading_sigma_gon = config.site.reading_sigma_gon;
   c.scale = ScaleSettings{config.scale.zero_px, config.scale.px_per_incr, config.scale.sign,
-                          config.scale.compensate_camera_shift};
+                          config.scale.compensate_camera_shift, config.scale.mode};
   c.source = config::to_uri(config.source);
   if (config.source.kind == config::SourceConfig::Kind::v4l2 && capture_metadata.is_object() &&
       capture_metadata.contains("camera")) {

@@ -142,7 +142,7 @@ std::optional<Quantity> weighted(std::initializer_list<std::optional<Quantity>> 
 
 std::string scale_text(const ScaleSettings& s) {
   return "zero_px " + number(s.zero_px) + ", px_per_incr " + number(s.px_per_incr) + ", sign " +
-         std::to_string(s.sign) + (s.compensate_camera_shift ? ", camera shift compensated" : "");
+         std::to_string(s.sign) + ", mode " + s.mode + (s.compensate_camera_shift ? ", camera shift compensated" : "");
 }
 
 // Latitude and scale: all results must agree; results from before the context was stored

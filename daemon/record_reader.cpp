@@ -117,6 +117,7 @@ MeasurementContext context_from_json(const json& j) {
     s.compensate_camera_shift = scale.contains("compensate_camera_shift") &&
                                 scale.at("compensate_camera_shift").is_boolean() &&
                                 scale.at("compensate_camera_shift").get<bool>();
+    if (const std::string mode = text(scale, "mode"); !mode.empty()) s.mode = mode;
     c.scale = s;
   }
   c.source = text(j, "source");

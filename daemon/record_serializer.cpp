@@ -111,6 +111,7 @@ void write_context_members(JsonWriter& w, const MeasurementContext& c) {
     w.field("px_per_incr", c.scale->px_per_incr);
     w.field("sign", c.scale->sign);
     w.field("compensate_camera_shift", c.scale->compensate_camera_shift);
+    w.field("mode", c.scale->mode);
     w.end_object();
   }
   if (!c.source.empty()) w.field("source", c.source);

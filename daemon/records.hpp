@@ -158,6 +158,7 @@ struct ScaleSettings {
   double px_per_incr = 0.0;              ///< [px_per_incr]
   int sign = 1;                          ///< [sign]
   bool compensate_camera_shift = false;  ///< [compensate_camera_shift]
+  std::string mode = "linear";           ///< [mode] scale.mode: "ticks" | "linear" (absent in older journals: linear)
 
   bool operator==(const ScaleSettings&) const = default;
 };

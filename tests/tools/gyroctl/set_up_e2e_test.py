@@ -214,7 +214,7 @@ try:
         return next((l for l in lines if l.get("class") == "SUMMARY"), {})
 
     live_tied, evaluated = summary_of(tied_store), summary_of(evaluated_store)
-    fit_fields = ["mean", "mean_sigma", "omega", "omega_sigma", "amplitude", "amplitude_sigma", "damping",
+    fit_fields = ["mean", "mean_sigma_stat", "mean_sigma_sys", "mean_sigma", "omega", "omega_sigma", "amplitude", "amplitude_sigma", "damping",
                   "damping_sigma", "drift", "residual_rms", "state", "frames", "t"]
     check(live_tied.get("frames") == 450 and "mean" in live_tied, f"the live tied measurement: {live_tied}")
     for key in fit_fields:
