@@ -1,5 +1,5 @@
 # Tests of gyrod_link (issue 17): the codec, the serial port through a real pty and
-# injected kernel errors. (The client against the simulated total station: not written yet.)
+# injected kernel errors, the client against the simulated total station on a pty.
 gyrod_add_gtest(link_geocom_codec_test
   SOURCES geocom_codec_test.cpp
   LIBS gyrod_link)
@@ -9,3 +9,8 @@ gyrod_add_gtest(link_serial_port_test
   LIBS gyrod_link
   LABELS threads)
 
+
+gyrod_add_gtest(link_geocom_client_test
+  SOURCES geocom_client_test.cpp
+  LIBS gyrod_link
+  LABELS threads)
