@@ -179,6 +179,22 @@ struct SiteConfig {
   bool operator==(const SiteConfig&) const = default;
 };
 
+/// The total station on a serial port (issue 17, docs/total-station.md): gyrod reads
+/// alpha_s at START/STOP, z for `gyroctl target` and the circle during tracking runs.
+struct TotalStationConfig {
+  bool enabled = false;                 ///< off by default: gyrod does not touch a serial port it was not given
+  std::string device = "/dev/ttyUSB0";  ///< e.g. /dev/ttyUSB0, /dev/serial/by-id/..., /dev/rfcomm0; "sim": simulated
+  int baud = 19200;                     ///< the instrument's interface setting (GeoCOM's default 19200)
+  std::string protocol = "geocom";      ///< Leica GeoCOM (the only one today)
+  /// sigma of one reading; absent: the instrument's spec (its precision class), else site.reading_sigma_gon
+  std::optional<double> reading_sigma_gon;
+  int setting_readings = 5;       ///< readings averaged for alpha_s at START and at STOP, and for z
+  double tracking_rate_hz = 1.0;  ///< circle readings per second during a tracking run (>= 1)
+  double reply_timeout_s = 1.0;   ///< one request's reply timeout (two retries follow)
+
+  bool operator==(const TotalStationConfig&) const = default;
+};
+
 struct Config {
   SourceConfig source;
   SimConfig sim;
@@ -191,6 +207,7 @@ struct Config {
   CameraConfig camera;
   MeasurementConfig measurement;
   SiteConfig site;
+  TotalStationConfig total_station;
 
   bool operator==(const Config&) const = default;
 };

@@ -299,6 +299,35 @@ void read_site(TomlSection s, Config& c) {
   s.finish();
 }
 
+void read_total_station(TomlSection s, Config& c) {
+  TotalStationConfig& t = c.total_station;
+  s.boolean("enabled", t.enabled);
+  s.string("device", t.device, "e.g. \"/dev/ttyUSB0\", \"/dev/serial/by-id/...\", \"/dev/rfcomm0\" or \"sim\"",
+           [](const std::string& v) -> std::optional<std::string> {
+             if (v == "sim" || (!v.empty() && v.front() == '/')) return std::nullopt;
+             return "not a device path; give the absolute path of the serial port";
+           });
+  std::int64_t baud = t.baud;
+  s.integer("baud", baud, 1200, 230400, "the instrument's interface setting, e.g. 19200");
+  static constexpr std::int64_t kBauds[] = {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400};
+  if (std::find(std::begin(kBauds), std::end(kBauds), baud) == std::end(kBauds)) {
+    s.problem("baud",
+              std::to_string(baud) +
+                  " is not a serial baud rate; write 1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200 or 230400");
+  } else {
+    t.baud = static_cast<int>(baud);
+  }
+  if (s.choice("protocol", {"geocom"})) t.protocol = "geocom";
+  s.number("reading_sigma_gon", t.reading_sigma_gon, {0.0, 1.0, true},
+           "gon; leave it out to take the instrument's spec, e.g. 0.00015 for 0.5\"");
+  std::int64_t readings = t.setting_readings;
+  s.integer("setting_readings", readings, 2, 50, "readings averaged for alpha_s and z");
+  t.setting_readings = static_cast<int>(readings);
+  s.number("tracking_rate_hz", t.tracking_rate_hz, {1.0, 10.0}, "readings per second during tracking, 1 to 10");
+  s.number("reply_timeout_s", t.reply_timeout_s, {0.05, 10.0}, "seconds");
+  s.finish();
+}
+
 // The values the readout would refuse at start, refused here with their position: the
 // readout's own checks (core::readout::check) on the readout's own mapping.
 void check_readout(const toml::table* root, const Config& c, Diagnostics& diagnostics) {
@@ -352,6 +381,7 @@ Config read_document(const toml::table* root, Diagnostics& diagnostics) {
   read_camera(top.section("camera"), c);
   read_measurement(top.section("measurement"), c);
   read_site(top.section("site"), c);
+  read_total_station(top.section("total_station"), c);
   top.finish();
   check_readout(root, c, diagnostics);
   return c;

@@ -28,6 +28,7 @@ add_library(gyrod_daemon STATIC
   pipeline_settings.cpp
   processing_loop.cpp
   processing_loop_recorder.cpp
+  processing_loop_total_station.cpp
   publisher.cpp
   record_serializer.cpp
   record_reader.cpp
@@ -41,13 +42,14 @@ add_library(gyrod_daemon STATIC
   socket_server_history.cpp
   state_directory.cpp
   systemd_notifier.cpp
+  total_station_link.cpp
   utc_time.cpp
   write_all.cpp
 )
 gyrod_target_defaults(gyrod_daemon)
 target_compile_definitions(gyrod_daemon PUBLIC GYROD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gyrod_daemon
-  PUBLIC gyrod_config gyrod_core gyrod_capture gyrod_sim ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC gyrod_config gyrod_core gyrod_capture gyrod_sim gyrod_link ext::readerwriterqueue nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD PkgConfig::LIBGPIOD CLI11::CLI11)
 
 # The daemon executable.

@@ -26,6 +26,7 @@
 #include "daemon/recording_metadata.hpp"
 #include "daemon/socket_server.hpp"
 #include "daemon/state_directory.hpp"
+#include "daemon/total_station_link.hpp"
 
 namespace gyrod::daemon {
 
@@ -143,12 +144,20 @@ int Daemon::run_threads(int signal_fd) {
     recorder = std::make_unique<FrameRecorder>(std::move(recorder_settings));
     if (!pipeline_->set_frame_tap(recorder.get())) recorder.reset();
   }
+  // The total station's thread: before the processing thread, which hands it jobs, and
+  // stopped after it (destroyed after `loop`).
+  std::unique_ptr<TotalStationLink> total_station;
+  if (config.total_station.enabled) {
+    total_station = std::make_unique<TotalStationLink>(config, stats_.total_station);
+    log::info("total station: %s at %d baud (%s)", config.total_station.device.c_str(), config.total_station.baud,
+              config.total_station.protocol.c_str());
+  }
   pipeline_->start(heartbeat_);
   log::info("source: %s", pipeline_->describe_source().c_str());
 
   // 4. The threads.
   ProcessingLoop loop(config, *pipeline_, *publisher, journal.get(), server ? &commands : nullptr, stats_, heartbeat_,
-                      recorder.get());
+                      recorder.get(), total_station.get());
   std::exception_ptr failure;
   std::atomic<bool> processing_done{false};
   std::thread socket_thread;

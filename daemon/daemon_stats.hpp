@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "daemon/records.hpp"
+#include "daemon/total_station_status.hpp"
 
 namespace gyrod::daemon {
 
@@ -28,6 +29,7 @@ struct DaemonStats {
   std::atomic<std::uint64_t> clients{0};            ///< connected socket clients (socket thread)
   std::atomic<bool> measuring{false};               ///< a measurement runs (processing thread)
   std::atomic<std::int64_t> pointer_seen_ns{-1};    ///< steady-clock time of the last frame with a pointer
+  TotalStationStatusBoard total_station;            ///< the link's thread writes it (daemon/total_station_link.hpp)
 };
 
 }  // namespace gyrod::daemon

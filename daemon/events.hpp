@@ -53,7 +53,9 @@ using PublishEvent = std::variant<FrameEvent, MeasurementStarted, MeasurementEnd
 struct Command {
   ClientId client = 0;
   std::string tag;
-  std::variant<StartRequest, StopRequest, AnnotateRequest, RecordRequest, SnapshotRequest, ReadingRequest> body;
+  std::variant<StartRequest, StopRequest, AnnotateRequest, RecordRequest, SnapshotRequest, ReadingRequest,
+               TargetRequest>
+      body;
 };
 
 }  // namespace gyrod::daemon

@@ -19,7 +19,7 @@ constexpr std::chrono::milliseconds kStepTimeout{100};  // bounds the reaction t
 
 ProcessingLoop::ProcessingLoop(const config::Config& config, Pipeline& pipeline, Publisher& publisher, Journal* journal,
                                Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat,
-                               FrameRecorder* recorder)
+                               FrameRecorder* recorder, TotalStationLink* total_station)
     : config_(config),
       pipeline_(pipeline),
       publisher_(publisher),
@@ -32,7 +32,8 @@ ProcessingLoop::ProcessingLoop(const config::Config& config, Pipeline& pipeline,
         struct stat st {};
         return journal != nullptr && ::lstat(journal->path_of(id).c_str(), &st) == 0;
       }),
-      recorder_(recorder) {}
+      recorder_(recorder),
+      link_(total_station) {}
 
 void ProcessingLoop::reply_error(ClientId client, const std::string& tag, const std::string& message) {
   JsonWriter w(512);
@@ -63,6 +64,7 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
             config::to_string(kind));
   running_ = std::move(r);
   stats_.measuring = true;
+  link_started(running_->info, metadata);
   return true;
 }
 
@@ -87,6 +89,7 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   }
   s.end = reason;
   s.fit = pipeline_.end_measurement();
+  link_ended(s.info, extra);
   if (journal_ != nullptr) {
     if (!stamped_extra.empty()) journal_->meta(r.info.id, stamped_extra);
     journal_->close(s);
@@ -116,6 +119,7 @@ void ProcessingLoop::handle_commands() {
           } else if constexpr (std::is_same_v<T, StopRequest>) {
             end(EndReason::stopped, body.metadata, command.client, command.tag);
           } else if constexpr (std::is_same_v<T, AnnotateRequest>) {
+            note_typed(MeasurementId(body.id), body.metadata);
             apply_annotation(MeasurementId(body.id), stamped(body.metadata), "ANNOTATE", command.client, command.tag);
           } else if constexpr (std::is_same_v<T, ReadingRequest>) {
             handle_reading(body, command.client, command.tag);
@@ -123,6 +127,8 @@ void ProcessingLoop::handle_commands() {
             handle_record(body, command.client, command.tag);
           } else if constexpr (std::is_same_v<T, SnapshotRequest>) {
             handle_snapshot(body, command.client, command.tag);
+          } else if constexpr (std::is_same_v<T, TargetRequest>) {
+            handle_target(body, command.client, command.tag);
           }
         },
         command.body);
@@ -216,6 +222,7 @@ void ProcessingLoop::run() {
   try {
     while (!stop_.load()) {
       handle_commands();
+      service_link();
       const StepResult step = pipeline_.next(kStepTimeout, frame);
       heartbeat_.processing.fetch_add(1, std::memory_order_relaxed);
       stats_.source_state.store(pipeline_.source_state(), std::memory_order_relaxed);

@@ -19,16 +19,17 @@
 #include "daemon/measurement_ids.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/publisher.hpp"
+#include "daemon/total_station_link.hpp"
 
 namespace gyrod::daemon {
 
 class ProcessingLoop {
  public:
-  /// `journal`, `commands` and `recorder` may be null (no journal; no clients, as with
-  /// --stdout; no RECORD and SNAPSHOT).
+  /// `journal`, `commands`, `recorder` and `total_station` may be null (no journal; no
+  /// clients, as with --stdout; no RECORD and SNAPSHOT; no total station).
   ProcessingLoop(const config::Config& config, Pipeline& pipeline, Publisher& publisher, Journal* journal,
                  Handoff<Command>* commands, DaemonStats& stats, Heartbeat& heartbeat,
-                 FrameRecorder* recorder = nullptr);
+                 FrameRecorder* recorder = nullptr, TotalStationLink* total_station = nullptr);
 
   /// Until request_stop() or the end of the stream. A running measurement ends with
   /// end "end-of-stream" or "shutdown". Exceptions from the pipeline propagate (after
@@ -60,6 +61,14 @@ class ProcessingLoop {
   void on_recorder_event(const RecorderEvent& e);
   void finish_recorder(RecordingEnd end);
   [[nodiscard]] static RecordingEnd recording_end_of(EndReason reason);
+  // The total station (daemon/processing_loop_total_station.cpp).
+  void link_started(const MeasurementInfo& info, const MeasurementMetadata& typed);
+  void link_ended(const MeasurementInfo& info, const MeasurementMetadata& typed);
+  void note_typed(const MeasurementId& id, const MeasurementMetadata& typed);
+  [[nodiscard]] bool alpha_s_typed(const MeasurementId& id) const;
+  void handle_target(const TargetRequest& request, ClientId client, const std::string& tag);
+  void service_link();
+  void on_link_outcome(LinkOutcome& outcome);
 
   const config::Config& config_;
   Pipeline& pipeline_;
@@ -98,6 +107,12 @@ class ProcessingLoop {
     MeasurementId id;
   };
   std::optional<Tie> tie_;
+
+  TotalStationLink* link_;
+  /// Measurements whose alpha_s was typed (START, STOP, ANNOTATE): the instrument's
+  /// reading does not replace it. The latest few: readings come within seconds.
+  std::vector<MeasurementId> typed_alpha_s_;
+  bool readings_full_logged_ = false;
 };
 
 }  // namespace gyrod::daemon

@@ -197,6 +197,12 @@ void write_status(JsonWriter& w, const StatusRecord& status, std::string_view ta
   w.field("uptime", status.uptime_s);
   w.field("journal", status.journal_ok ? "ok" : "failing");
   w.field("recovered", status.recovered);
+  w.field("total_station", status.total_station.state);
+  if (!status.total_station.reason.empty()) w.field("total_station_reason", status.total_station.reason);
+  if (!status.total_station.instrument.empty()) {
+    w.field("total_station_instrument", status.total_station.instrument);
+    w.field("total_station_sigma", status.total_station.reading_sigma_gon);
+  }
   if (!tag.empty()) w.field("tag", tag);
   if (status.measurement) {
     w.field("measurement", status.measurement->id.view());

@@ -18,6 +18,7 @@
 #include "config/config.hpp"
 #include "core/fit/readings_fit.hpp"
 #include "daemon/fit_curve.hpp"
+#include "daemon/total_station_status.hpp"
 
 namespace gyrod::daemon {
 
@@ -236,6 +237,7 @@ struct StatusRecord {
   std::int64_t recovered = 0;                  ///< [recovered] measurements recovered from the journal at start
   std::optional<MeasurementInfo> measurement;  ///< the running measurement ([measurement], [kind], ...)
   std::optional<FrameRecord> latest;           ///< the latest frame ([seq], [t], [position], fit fields)
+  TotalStationStatus total_station;  ///< [total_station] off | connected | disconnected, [total_station_reason], ...
 };
 
 }  // namespace gyrod::daemon

@@ -318,6 +318,10 @@ RequestBody body_of(const json& j, const std::string& cls) {
     return e;
   }
   if (cls == "READING") return reading_request(j);
+  if (cls == "TARGET") {
+    allow_only(j, cls, {"id"});
+    return TargetRequest{id_field(j, cls, "id")};
+  }
   if (cls == "RECORD") return record_request(j);
   if (cls == "HISTORY") return history_request(j);
   if (cls == "JOURNAL") return journal_request(j);
@@ -327,7 +331,7 @@ RequestBody body_of(const json& j, const std::string& cls) {
   }
   throw Bad{"unknown class " + bounded_quote(cls) +
             "; requests are VERSION, WATCH, STATUS, START, STOP, ANNOTATE, READING, RESULTS, EXPORT, RECORD, "
-            "SNAPSHOT, HISTORY and JOURNAL"};
+            "SNAPSHOT, HISTORY, JOURNAL and TARGET"};
 }
 
 // The limits every line is held to before a JSON parser sees it: its length, its

@@ -53,6 +53,11 @@ struct ReadingRequest {
   double hz_gon = 0.0;
   std::vector<CircleReading> readings;  ///< an import ([[t, hz], ...]); then no hz, t
 };
+/// z read from the total station into a gyro measurement (docs/protocol.md, TARGET):
+/// the running one, or the latest result, unless `id` names another.
+struct TargetRequest {
+  std::optional<std::string> id;
+};
 /// Starts (enable, the default) or stops a native recording of the processed frames,
 /// written by gyrod into STATE/recordings (docs/protocol.md, RECORD).
 struct RecordRequest {
@@ -80,7 +85,7 @@ struct SnapshotRequest {
 
 using RequestBody = std::variant<VersionRequest, StatusRequest, ResultsRequest, WatchRequest, StartRequest, StopRequest,
                                  AnnotateRequest, ExportRequest, RecordRequest, SnapshotRequest, ReadingRequest,
-                                 HistoryRequest, JournalRequest>;
+                                 HistoryRequest, JournalRequest, TargetRequest>;
 
 struct Request {
   std::string tag;  ///< echoed in the direct reply, so a client can match replies to requests

@@ -330,6 +330,13 @@ void SocketServer::handle_line(Client& c, std::string_view line) {
           }
           if (!count_annotation(c, *body.id, "READING", tag)) return;
           forward(c, Command{c.id, tag, std::move(body)});
+        } else if constexpr (std::is_same_v<T, TargetRequest>) {
+          if (const std::string problem = target_check(body); !problem.empty()) {
+            reply_error(c, problem, tag);
+            return;
+          }
+          if (!count_annotation(c, *body.id, "TARGET", tag)) return;
+          forward(c, Command{c.id, tag, std::move(body)});
         } else if constexpr (std::is_same_v<T, RecordRequest>) {
           c.awaiting_recording = body.enable;  // it waits for RECORDING "ended": not idle
           forward(c, Command{c.id, tag, std::move(body)});
@@ -395,6 +402,26 @@ std::string SocketServer::reading_check(ReadingRequest& r) const {
   return annotation_check(*r.id, delta, "READING");
 }
 
+std::string SocketServer::target_check(TargetRequest& r) const {
+  if (!r.id) {
+    // The running gyro measurement, else the latest gyro result.
+    if (running_ && running_->kind == MeasurementKind::gyro) {
+      r.id = std::string(running_->id.view());
+    } else {
+      for (auto it = results_.rbegin(); it != results_.rend() && !r.id; ++it) {
+        if (it->info.kind == MeasurementKind::gyro) r.id = std::string(it->info.id.view());
+      }
+    }
+    if (!r.id) return "TARGET: no gyro measurement to attach z to; start one (gyroctl start gyro) or give its \"id\"";
+  }
+  const MeasurementInfo* info = find_info(*r.id);
+  if (info == nullptr) return "TARGET: no measurement with id " + *r.id + " (RESULTS lists them)";
+  if (info->kind != MeasurementKind::gyro) {
+    return "TARGET: " + *r.id + " is a " + config::to_string(info->kind) + " measurement; z belongs to a gyro one";
+  }
+  return {};
+}
+
 void SocketServer::forward(Client& c, Command command) {
   const std::string tag = command.tag;
   if (!commands_.try_push(std::move(command))) {
@@ -416,6 +443,7 @@ void SocketServer::reply_status(Client& c, const std::string& tag) {
   s.recovered = static_cast<std::int64_t>(stats_.recovered.load(std::memory_order_relaxed));
   s.measurement = running_;
   s.latest = latest_;
+  s.total_station = stats_.total_station.get();
   scratch_.clear();
   write_status(scratch_, s, tag);
   deliver(c, scratch_.view());

@@ -103,6 +103,8 @@ class SocketServer {
                                              std::string_view cls) const;
   /// As annotation_check for a READING; fills in the running measurement's id when none is given.
   [[nodiscard]] std::string reading_check(ReadingRequest& r) const;
+  /// For TARGET: a gyro measurement, the running or latest one when none is given.
+  [[nodiscard]] std::string target_check(TargetRequest& r) const;
   void reply_error(Client& c, std::string_view message, std::string_view tag);
 
   /// Queues a complete line for `c`, or drops it (counted) or marks `c` for disconnect.

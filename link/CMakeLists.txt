@@ -15,6 +15,8 @@ add_library(gyrod_link STATIC
   # the simulated instrument
   alidade.cpp
   station_faults.cpp
+  # readings at one setting
+  setting_average.cpp
   simulated_station.cpp
 )
 gyrod_target_defaults(gyrod_link)
