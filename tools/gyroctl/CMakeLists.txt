@@ -63,6 +63,7 @@ target_link_libraries(gyroctl_report PUBLIC gyroctl_client gyroctl_north gyrod_c
 add_executable(gyroctl
   main.cpp
   annotate_command.cpp
+  target_command.cpp
   calibrate_scale_command.cpp
   evaluate_command.cpp
   export_command.cpp

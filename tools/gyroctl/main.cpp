@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   gyrod::tools::gyroctl::add_start_command(app);
   gyrod::tools::gyroctl::add_stop_command(app);
   gyrod::tools::gyroctl::add_annotate_command(app);
+  gyrod::tools::gyroctl::add_target_command(app);
   gyrod::tools::gyroctl::add_reading_command(app);
   gyrod::tools::gyroctl::add_results_command(app);
   gyrod::tools::gyroctl::add_export_command(app);

@@ -48,6 +48,17 @@ std::string status_text(const json& s, const std::string& socket) {
                      (number(s, "recovered").value_or(0) > 0
                           ? ", " + count(s, "recovered") + " measurement(s) recovered after a crash (gyroctl results)"
                           : ""));
+  if (s.contains("total_station")) {
+    const std::string tps = text(s, "total_station");
+    if (tps == "connected") {
+      row("total station", "connected: " + text(s, "total_station_instrument") + ", reading sigma " +
+                               fixed(number(s, "total_station_sigma").value_or(0) * 1000.0, 2) + " mgon");
+    } else if (tps == "disconnected") {
+      row("total station", "DISCONNECTED: " + text(s, "total_station_reason"));
+    } else {
+      row("total station", tps + " (type alpha_s and z; [total_station] in gyrod's config)");
+    }
+  }
   o << '\n';
   if (s.contains("measurement")) {
     std::string m = text(s, "measurement") + " (" + text(s, "kind") + "), started " + text(s, "started");

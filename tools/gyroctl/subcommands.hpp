@@ -25,6 +25,8 @@ void add_results_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 /// `gyroctl annotate ID [metadata]`: a note or a forgotten reading, added to a result.
 void add_annotate_command(CLI::App& app);
+/// `gyroctl target [ID]`: z read from the total station into a gyro measurement.
+void add_target_command(CLI::App& app);
 /// `gyroctl reading HZ | --import FILE.csv`: circle readings of a tracking run (w1K).
 void add_reading_command(CLI::App& app);
 /// `gyroctl evaluate SETUP.toml -o SET.json`: a set-up's recordings, evaluated offline.
