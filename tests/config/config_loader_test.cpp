@@ -273,3 +273,49 @@ TEST(ConfigLoader, LoadsFromAFile) {
 
 }  // namespace
 }  // namespace gyrod::config
+
+namespace gyrod::config {
+namespace {
+
+// Issue 17: [total_station], off unless enabled; its mistakes named with file and line.
+TEST(ConfigLoader, TotalStationIsOffByDefaultAndReadsItsKeys) {
+  const Config defaults = parse_config("", "test.toml");
+  EXPECT_FALSE(defaults.total_station.enabled);
+  EXPECT_EQ(defaults.total_station.protocol, "geocom");
+  EXPECT_FALSE(defaults.total_station.reading_sigma_gon);  // the instrument's spec
+  const Config c = parse_config(R"([total_station]
+enabled = true
+device = "/dev/rfcomm0"
+baud = 115200
+protocol = "geocom"
+reading_sigma_gon = 0.0003
+setting_readings = 8
+tracking_rate_hz = 2.5
+reply_timeout_s = 0.5
+)",
+                                "test.toml");
+  EXPECT_TRUE(c.total_station.enabled);
+  EXPECT_EQ(c.total_station.device, "/dev/rfcomm0");
+  EXPECT_EQ(c.total_station.baud, 115200);
+  EXPECT_EQ(c.total_station.reading_sigma_gon, 0.0003);
+  EXPECT_EQ(c.total_station.setting_readings, 8);
+  EXPECT_DOUBLE_EQ(c.total_station.tracking_rate_hz, 2.5);
+  EXPECT_DOUBLE_EQ(c.total_station.reply_timeout_s, 0.5);
+  EXPECT_EQ(parse_config("[total_station]\ndevice = \"sim\"\n", "test.toml").total_station.device, "sim");
+}
+
+TEST(ConfigLoader, TotalStationMistakesNameFileLineAndFix) {
+  EXPECT_THAT(error_of("[total_station]\nbaud = 19000\n"),
+              HasSubstr("test.toml:2:8: total_station.baud: 19000 is not a serial baud rate; write 1200"));
+  EXPECT_THAT(error_of("[total_station]\n\ndevice = \"ttyUSB0\"\n"),
+              HasSubstr("test.toml:3:10: total_station.device = \"ttyUSB0\": not a device path"));
+  EXPECT_THAT(error_of("[total_station]\nprotocol = \"gsi\"\n"), HasSubstr("test.toml:2:12: total_station.protocol"));
+  EXPECT_THAT(error_of("[total_station]\ntracking_rate_hz = 0.5\n"),
+              HasSubstr("test.toml:2:20: total_station.tracking_rate_hz = 0.5: out of range"));
+  EXPECT_THAT(error_of("[total_station]\nsetting_readings = 1\n"), HasSubstr("total_station.setting_readings = 1"));
+  EXPECT_THAT(error_of("[total_station]\nreading_sigma_gon = 0\n"), HasSubstr("total_station.reading_sigma_gon = 0"));
+  EXPECT_THAT(error_of("[total_station]\nenable = true\n"), HasSubstr("enabled"));  // did you mean
+}
+
+}  // namespace
+}  // namespace gyrod::config

@@ -109,3 +109,9 @@ gyrod_add_gtest(daemon_history_test
   SOURCES history_ring_test.cpp socket_history_test.cpp
   LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
   LABELS threads)
+
+# The total station's thread with the simulated instrument on a pty (issue 17).
+gyrod_add_gtest(daemon_total_station_test
+  SOURCES total_station_link_test.cpp
+  LIBS gyrod_daemon
+  LABELS threads)
