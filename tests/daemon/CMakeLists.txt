@@ -115,3 +115,11 @@ gyrod_add_gtest(daemon_total_station_test
   SOURCES total_station_link_test.cpp
   LIBS gyrod_daemon
   LABELS threads)
+
+# The shipped gyrod on its simulator with the simulated total station, over its socket.
+gyrod_add_gtest(daemon_total_station_e2e_test
+  SOURCES total_station_e2e_test.cpp
+  LIBS gyrod_daemon gyrod_daemon_test_support
+  LABELS threads)
+add_dependencies(daemon_total_station_e2e_test gyrod)
+target_compile_definitions(daemon_total_station_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
