@@ -8,9 +8,10 @@
 namespace gyrod::daemon {
 
 inline constexpr int kProtoMajor = 1;
-inline constexpr int kProtoMinor = 2;  // 1: RECORD, SNAPSHOT; tags on STATUS and VERSION replies
+inline constexpr int kProtoMinor = 3;  // 1: RECORD, SNAPSHOT; tags on STATUS and VERSION replies
 // 2: READING; EXPORT ids, allow_mixed_scale, marked, skipped, notes; notes with their times;
 //    results carry their context (latitude, scale, source) and the readings fit; HISTORY, JOURNAL
+// 3: TARGET; STATUS total_station, total_station_reason, total_station_instrument, total_station_sigma
 inline constexpr std::string_view kRelease = GYROD_VERSION;
 
 }  // namespace gyrod::daemon
