@@ -67,8 +67,11 @@ std::string mgon_text(double gon) {
 }  // namespace
 
 struct TotalStationLink::Worker {
-  Worker(const config::Config& config, TotalStationStatusBoard& status_board)
-      : settings(config.total_station), site_sigma_gon(config.site.reading_sigma_gon), board(status_board) {
+  Worker(const config::Config& config, TotalStationStatusBoard& status_board, const std::atomic<bool>& stop_flag)
+      : settings(config.total_station),
+        site_sigma_gon(config.site.reading_sigma_gon),
+        board(status_board),
+        stop(stop_flag) {
     link::LinkSettings l;
     l.device = settings.device;
     l.baud = settings.baud;
@@ -127,6 +130,10 @@ struct TotalStationLink::Worker {
   std::vector<double> read_hz(int count, std::string& fault) {
     std::vector<double> hz;
     for (int attempt = 0; attempt < 2 * count && static_cast<int>(hz.size()) < count; ++attempt) {
+      if (stop.load()) {
+        fault = "gyrod is stopping";
+        break;
+      }
       if (!ensure_connected()) {
         fault = "disconnected: " + client->last_problem();
         break;
@@ -180,6 +187,7 @@ struct TotalStationLink::Worker {
   config::TotalStationConfig settings;
   double site_sigma_gon;
   TotalStationStatusBoard& board;
+  const std::atomic<bool>& stop;
   TotalStationStatus shown{"", "", "", 0.0};
   link::KernelSerialIo kernel;
   std::unique_ptr<SimulatorDirectory> directory;
@@ -195,7 +203,7 @@ struct TotalStationLink::Worker {
 };
 
 TotalStationLink::TotalStationLink(const config::Config& config, TotalStationStatusBoard& board)
-    : worker_(std::make_unique<Worker>(config, board)),
+    : worker_(std::make_unique<Worker>(config, board, stop_)),
       jobs_(kQueue),
       outcomes_(kQueue * 4),
       stop_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {

@@ -66,7 +66,7 @@ class TotalStationLink {
   /// Starts the thread. Throws InputError for settings the link cannot use, SystemError
   /// when the simulated instrument cannot be made. A missing port is not an error (a state).
   TotalStationLink(const config::Config& config, TotalStationStatusBoard& board);
-  /// Stops the thread (within one reply timeout) and closes the port.
+  /// Stops the thread (after the call in progress: at most 3 reply timeouts) and closes the port.
   ~TotalStationLink();
   TotalStationLink(const TotalStationLink&) = delete;
   TotalStationLink& operator=(const TotalStationLink&) = delete;
@@ -81,11 +81,11 @@ class TotalStationLink {
   struct Worker;
   void run();
 
+  std::atomic<bool> stop_{false};  ///< before worker_, which reads it
   std::unique_ptr<Worker> worker_;
   Handoff<LinkJob> jobs_;
   Handoff<LinkOutcome> outcomes_;
   capture::UniqueFd stop_fd_;
-  std::atomic<bool> stop_{false};
   std::atomic<bool> connected_{false};
   std::thread thread_;
 };

@@ -67,6 +67,11 @@ struct Bench {
         station(make(dir.path(), seed), alidade),
         client(kernel, quick_link(station.path())),
         tps(client) {}
+  /// Connected, then the station injects `faults` from the next request on.
+  void connect_then(const StationFaults& faults) {
+    ASSERT_EQ(client.connect_if_due(), LinkState::connected) << client.last_problem();
+    station.set_faults(faults);
+  }
   TempDir dir;
   FixedAlidade alidade;
   SimulatedStation station;
@@ -139,10 +144,9 @@ TEST(GeocomClient, LatencyIsTheInstrumentsAndTheStampIsMidway) {
 
 TEST(GeocomClient, AnErrorReturnCodeIsNamedAndNotRetried) {
   Bench b;
-  ASSERT_EQ(b.client.connect_if_due(), LinkState::connected);
   StationFaults f;
   f.error = 1.0;
-  b.station.set_faults(f);
+  b.connect_then(f);
   const AngleResult r = b.tps.read_angles();
   EXPECT_FALSE(r.reading);
   EXPECT_EQ(r.call.status, CallStatus::instrument_error);
@@ -156,10 +160,9 @@ TEST(GeocomClient, AnErrorReturnCodeIsNamedAndNotRetried) {
 
 TEST(GeocomClient, ABusyInstrumentIsRetriedThenNamed) {
   Bench b;
-  ASSERT_EQ(b.client.connect_if_due(), LinkState::connected);
   StationFaults f;
   f.busy = 1.0;
-  b.station.set_faults(f);
+  b.connect_then(f);
   const AngleResult r = b.tps.read_angles();
   EXPECT_EQ(r.call.status, CallStatus::instrument_error);
   EXPECT_EQ(r.call.attempts, 3);  // retries = 2
@@ -177,10 +180,9 @@ TEST(GeocomClient, ABusyInstrumentIsRetriedThenNamed) {
 
 TEST(GeocomClient, AWarningStillGivesTheAnglesAndSaysWhy) {
   Bench b;
-  ASSERT_EQ(b.client.connect_if_due(), LinkState::connected);
   StationFaults f;
   f.warning = 1.0;
-  b.station.set_faults(f);
+  b.connect_then(f);
   const AngleResult r = b.tps.read_angles();
   ASSERT_TRUE(r.reading) << r.call.fault;
   EXPECT_EQ(r.reading->rc, geocom::kGrcTmcAccuracyGuarantee);
@@ -198,10 +200,9 @@ TEST(GeocomClient, AnUnknownProcedureIsNamed) {
 
 TEST(GeocomClient, ATimeoutEndsTheCallWithinItsBound) {
   Bench b;
-  ASSERT_EQ(b.client.connect_if_due(), LinkState::connected);
   StationFaults f;
   f.timeout = 1.0;
-  b.station.set_faults(f);
+  b.connect_then(f);
   const auto start = Clock::now();
   const AngleResult r = b.tps.read_angles(CallOptions{100ms, 1});
   const auto took = Clock::now() - start;
@@ -220,10 +221,9 @@ TEST(GeocomClient, ATimeoutEndsTheCallWithinItsBound) {
 
 TEST(GeocomClient, GarbageIsNamedAndTheNextCallRecovers) {
   Bench b;
-  ASSERT_EQ(b.client.connect_if_due(), LinkState::connected);
   StationFaults f;
   f.garbage = 1.0;
-  b.station.set_faults(f);
+  b.connect_then(f);
   int garbage_calls = 0;
   for (int i = 0; i < 6; ++i) {  // the station's four kinds of garbage, drawn at random
     const AngleResult r = b.tps.read_angles(CallOptions{100ms, 0});
@@ -243,10 +243,9 @@ TEST(GeocomClient, GarbageIsNamedAndTheNextCallRecovers) {
 
 TEST(GeocomClient, ALateReplyIsNotTakenForTheNextOnesAnswer) {
   Bench b;
-  ASSERT_EQ(b.client.connect_if_due(), LinkState::connected);
   StationFaults f;
   f.late = 1.0;
-  b.station.set_faults(f);
+  b.connect_then(f);
   const AngleResult late = b.tps.read_angles(CallOptions{60ms, 0});
   EXPECT_EQ(late.call.status, CallStatus::timeout);
   b.station.set_faults({});
