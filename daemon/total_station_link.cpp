@@ -29,26 +29,6 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kQueue = 64;
 constexpr auto kIdleWait = std::chrono::milliseconds(250);
 
-/// A private directory for the simulated instrument's port name, removed with it.
-class SimulatorDirectory {
- public:
-  SimulatorDirectory() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "gyrod-total-station.XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw SystemError("mkdtemp for the simulated total station", errno);
-    path_ = pattern;
-  }
-  ~SimulatorDirectory() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  SimulatorDirectory(const SimulatorDirectory&) = delete;
-  SimulatorDirectory& operator=(const SimulatorDirectory&) = delete;
-  [[nodiscard]] const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
 std::string instrument_text(const link::InstrumentInfo& info) {
   std::string text = info.name.empty() ? std::string("GeoCOM instrument") : info.name;
   if (info.serial) {
@@ -66,6 +46,27 @@ std::string mgon_text(double gon) {
 
 }  // namespace
 
+// Not in the anonymous namespace: Worker (a member type) holds one.
+/// A private directory for the simulated instrument's port name, removed with it.
+class SimulatedStationDirectory {
+ public:
+  SimulatedStationDirectory() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "gyrod-total-station.XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw SystemError("mkdtemp for the simulated total station", errno);
+    path_ = pattern;
+  }
+  ~SimulatedStationDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  SimulatedStationDirectory(const SimulatedStationDirectory&) = delete;
+  SimulatedStationDirectory& operator=(const SimulatedStationDirectory&) = delete;
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 struct TotalStationLink::Worker {
   Worker(const config::Config& config, TotalStationStatusBoard& status_board, const std::atomic<bool>& stop_flag)
       : settings(config.total_station),
@@ -78,7 +79,7 @@ struct TotalStationLink::Worker {
     l.reply_timeout = std::chrono::milliseconds(std::lround(settings.reply_timeout_s * 1000.0));
     l.log = log::write_capture;
     if (settings.device == "sim") {
-      directory = std::make_unique<SimulatorDirectory>();
+      directory = std::make_unique<SimulatedStationDirectory>();
       alidade = std::make_unique<link::FixedAlidade>(kSimulatedSettingGon);
       link::StationSimSettings s;
       s.directory = directory->path();
@@ -190,7 +191,7 @@ struct TotalStationLink::Worker {
   const std::atomic<bool>& stop;
   TotalStationStatus shown{"", "", "", 0.0};
   link::KernelSerialIo kernel;
-  std::unique_ptr<SimulatorDirectory> directory;
+  std::unique_ptr<SimulatedStationDirectory> directory;
   std::unique_ptr<link::FixedAlidade> alidade;
   std::unique_ptr<link::SimulatedStation> station;
   std::unique_ptr<link::GeocomClient> client;
