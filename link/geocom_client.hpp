@@ -5,7 +5,8 @@
 // a backoff from 0.1 s doubling to 1 s, and verified with COM_NullProc before calls go
 // out again. Every call ends: with a reply, or with a named fault (timeout, garbage,
 // port lost, not connected, an error return code); nothing blocks longer than
-// (retries + 1) x (timeout + busy wait).
+// (retries + 1) x (timeout + busy wait), plus one timeout when the call reconnects first
+// (COM_NullProc).
 //
 // Replies carry the transaction id of their request (1..7, cycling); a reply with
 // another id is a late answer to an earlier request that timed out, dropped and counted

@@ -123,7 +123,9 @@ int faults_bench(const Options& o) {
   const LinkSettings l = link_settings(station.path(), o);
   GeocomClient client(kernel, l);
   TotalStation tps(client);
-  const double bound_s = (l.retries + 1) * std::chrono::duration<double>(l.reply_timeout + l.busy_wait).count() + 0.5;
+  // A call that reconnects first spends one more timeout on COM_NullProc; 0.5 s for the
+  // scheduler of a loaded 2-core machine.
+  const double bound_s = (l.retries + 2) * std::chrono::duration<double>(l.reply_timeout + l.busy_wait).count() + 0.5;
 
   std::map<std::string, long> outcomes;
   long unnamed = 0;
