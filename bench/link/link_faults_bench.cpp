@@ -205,12 +205,15 @@ int readings_bench(const Options& o) {
     FixedAlidade alidade(truth);
     SimulatedStation station(station_settings(dir.path(), o, o.seed + static_cast<std::uint64_t>(run)), alidade);
     KernelSerialIo kernel;
-    GeocomClient client(kernel, link_settings(station.path(), o));
+    LinkSettings l = link_settings(station.path(), o);
+    l.reply_timeout = 1000ms;  // gyrod's default: no faults are injected here
+    GeocomClient client(kernel, l);
     TotalStation tps(client);
     const InstrumentInfo info = tps.identify();
     const double spec = info.accuracy_arcsec.value_or(1.0) * kGonPerArcsec;
     std::vector<double> hz;
-    for (int i = 0; i < o.setting_readings; ++i) {
+    // As gyrod's thread reads a setting: up to twice as many attempts as readings.
+    for (int i = 0; i < 2 * o.setting_readings && static_cast<int>(hz.size()) < o.setting_readings; ++i) {
       if (const AngleResult r = tps.read_angles(); r.reading) hz.push_back(r.reading->hz_gon);
     }
     const auto a = average_setting(hz, spec);
