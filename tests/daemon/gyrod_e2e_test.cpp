@@ -145,7 +145,8 @@ TEST_F(GyrodE2E, ClientsStartStopListAndExportOverTheSocket) {
   EXPECT_EQ(summary.at("id"), id);
   EXPECT_EQ(summary.at("note"), "done");
   EXPECT_EQ(summary.at("end"), "stopped");
-  EXPECT_GT(summary.at("frames").get<int>(), 50);
+  // The fit leaves acquiring only after 33 samples (docs/fitter.md), and it was estimating.
+  EXPECT_GE(summary.at("frames").get<int>(), 33);
 
   const json results = c.request(R"({"class":"RESULTS"})", "RESULTS");
   ASSERT_EQ(results.at("results").size(), 1u);
