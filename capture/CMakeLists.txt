@@ -26,6 +26,7 @@ add_library(gyrod_capture STATIC
   timestamp_source.cpp
   log.cpp
   open_capture.cpp
+  first_camera.cpp
   # frame sources for the fake device, recordings
   grey_image_file.cpp
   media_module.cpp

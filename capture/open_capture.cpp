@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "capture/first_camera.hpp"
 #include "capture/image_sequence_format.hpp"
 #include "capture/image_sequence_source.hpp"
 #include "capture/kernel_device_io.hpp"
@@ -20,7 +21,8 @@ namespace {
 
 [[noreturn]] void bad_source(std::string_view text, const char* why) {
   throw InputError("[source] '" + std::string(text) + "': " + why +
-                   "; use v4l2:/dev/video0, /dev/v4l/by-id/<camera>, replay:PATH (recording, image-sequence "
+                   "; use v4l2:auto (the first camera), v4l2:/dev/video0, /dev/v4l/by-id/<camera>, replay:PATH "
+                   "(recording, image-sequence "
                    "directory or video file) or sim");
 }
 
@@ -32,7 +34,10 @@ SourceSpec parse_source(std::string_view text) {
   if (text.rfind("v4l2:", 0) == 0) {
     spec.kind = SourceSpec::Kind::v4l2;
     spec.path = std::string(text.substr(5));
-    if (spec.path.empty() || spec.path.front() != '/') bad_source(text, "a camera is an absolute device path");
+    if (spec.path == kFirstCamera) return spec;
+    if (spec.path.empty() || spec.path.front() != '/') {
+      bad_source(text, "a camera is an absolute device path or \"auto\"");
+    }
     return spec;
   }
   if (text.rfind("/dev/", 0) == 0) {
@@ -83,7 +88,10 @@ std::unique_ptr<Capture> open_capture(std::string_view source, const CaptureOpti
   settings.log = options.log;
   settings.on_state = options.on_state;
   if (spec.kind == SourceSpec::Kind::v4l2) {
-    settings.device_path = spec.path;
+    settings.device_path = spec.path == kFirstCamera ? first_camera_path() : spec.path;
+    if (spec.path == kFirstCamera) {
+      logf(options.log, LogLevel::info, "v4l2:auto: the first camera is %s", settings.device_path.c_str());
+    }
     settings.overflow = options.overflow.value_or(OverflowPolicy::drop_newest);
     return std::make_unique<Capture>(std::make_unique<KernelDeviceIo>(), std::move(settings));
   }

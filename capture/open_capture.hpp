@@ -2,6 +2,7 @@
 // One factory from a source string to a running capture, so the daemon does not need to
 // know the backend:
 //   v4l2:/dev/video0, /dev/video0, /dev/v4l/by-id/...   a camera, through the kernel
+//   v4l2:auto     the first camera (capture/first_camera.hpp), chosen when gyrod starts
 //   replay:PATH   a native recording, an image-sequence directory (frames.csv), a
 //                 v4l2-ctl --stream-to-hdr file or any video OpenCV reads, through
 //                 the fake V4L2 device
@@ -23,6 +24,9 @@
 #include "sim/scene_params.hpp"
 
 namespace gyrod::capture {
+
+/// The path of a `v4l2:auto` source: resolved by open_capture, not by the parser.
+inline constexpr std::string_view kFirstCamera = "auto";
 
 struct SourceSpec {
   enum class Kind { v4l2, replay, sim };

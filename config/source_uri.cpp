@@ -12,7 +12,8 @@ namespace {
 
 constexpr double kMaxFactor = 1000.0;
 constexpr std::string_view kSourceForms =
-    "expected \"sim\", \"v4l2:/dev/videoN\", a device path such as \"/dev/v4l/by-id/...\", or \"replay:PATH\"";
+    "expected \"sim\", \"v4l2:auto\" (the first camera), \"v4l2:/dev/videoN\", a device path such as "
+    "\"/dev/v4l/by-id/...\", or \"replay:PATH\"";
 constexpr std::string_view kPacingForms = "expected \"realtime\", \"max\" or a speed-up factor such as 10 or 2.5";
 
 bool starts_with(std::string_view text, std::string_view prefix) {
@@ -31,9 +32,10 @@ SourceConfig parse_source_uri(std::string_view text) {
   if (starts_with(text, "v4l2:")) {
     source.kind = SourceConfig::Kind::v4l2;
     path = text.substr(5);
-    if (!starts_with(path, "/")) {
+    if (!starts_with(path, "/") && path != "auto") {
       throw InputError("source '" + std::string(text) +
-                       "': the V4L2 device must be an absolute path, e.g. v4l2:/dev/video0");
+                       "': the V4L2 device must be an absolute path, e.g. v4l2:/dev/video0, or \"auto\" "
+                       "(v4l2:auto, the first camera)");
     }
   } else if (starts_with(text, "/dev/")) {
     source.kind = SourceConfig::Kind::v4l2;

@@ -14,7 +14,7 @@ gyrod_add_gtest(capture_test
   LABELS threads)
 
 gyrod_add_gtest(capture_parts_test
-  SOURCES capture_parts_test.cpp grey_decoder_test.cpp fake_controls_test.cpp thread_name_test.cpp
+  SOURCES capture_parts_test.cpp grey_decoder_test.cpp fake_controls_test.cpp thread_name_test.cpp first_camera_test.cpp
   LIBS gyrod_capture_test_support)
 
 gyrod_add_gtest(capture_recording_test

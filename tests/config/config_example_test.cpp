@@ -63,8 +63,16 @@ std::set<std::string> keys_in_example(const std::string& text) {
   return keys;
 }
 
-TEST(ConfigExample, ValuesAreTheDefaults) {
-  EXPECT_EQ(load_config_file(kExample), Config{});
+// ... but one: the installed example films the first camera (the simulator only when
+// asked), with autostart left to its default, which is off for a camera.
+TEST(ConfigExample, ValuesAreTheDefaultsButTheFirstCamera) {
+  Config example = load_config_file(kExample);
+  EXPECT_EQ(example.source.kind, SourceConfig::Kind::v4l2);
+  EXPECT_EQ(example.source.path, "auto");
+  EXPECT_FALSE(example.measurement.autostart_for(example.source.kind));
+  example.source.kind = Config{}.source.kind;
+  example.source.path = Config{}.source.path;
+  EXPECT_EQ(example, Config{});
 }
 
 TEST(ConfigExample, ListsEveryKnownKey) {
@@ -98,6 +106,7 @@ TEST(ConfigExample, UncommentingEveryOptionalKeyStillLoads) {
   for (std::string line; std::getline(lines, line);) {
     if (!key_of(line, true).empty() && key_of(line, false).empty()) line = line.substr(2);  // uncomment
     if (line.rfind("chip = \"\"", 0) == 0) line = "chip = \"gpiochip0\"";
+    if (line.rfind("uri = ", 0) == 0) line = "uri = \"sim\"";  // source.faults is for sim and replay only
     text += line + "\n";
   }
   const Config c = parse_config(text, "uncommented.toml");

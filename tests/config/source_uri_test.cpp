@@ -18,13 +18,16 @@ TEST(SourceUri, AcceptsEveryForm) {
   const auto replay = parse_source_uri("replay:/tmp/run 1/seq");
   EXPECT_EQ(replay.kind, SourceConfig::Kind::replay);
   EXPECT_EQ(replay.path, "/tmp/run 1/seq");
-  for (const char* text : {"sim", "v4l2:/dev/video0", "replay:rel/dir"}) {
+  const auto first = parse_source_uri("v4l2:auto");
+  EXPECT_EQ(first.kind, SourceConfig::Kind::v4l2);
+  EXPECT_EQ(first.path, "auto");
+  for (const char* text : {"sim", "v4l2:auto", "v4l2:/dev/video0", "replay:rel/dir"}) {
     EXPECT_EQ(to_uri(parse_source_uri(text)), text);
   }
 }
 
 TEST(SourceUri, RejectsWithTheAcceptedForms) {
-  for (const char* bad : {"", "camera", "v4l2:video0", "replay:", "SIM", "dev/video0"}) {
+  for (const char* bad : {"", "camera", "v4l2:video0", "v4l2:Auto", "replay:", "SIM", "dev/video0"}) {
     try {
       (void)parse_source_uri(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";

@@ -68,6 +68,9 @@ for key in "Type=notify" "WatchdogSec=" "Restart=on-failure" "User=gyrod" "Suppl
   grep -q "^$key" "$unit" || fail "gyrod.service lacks $key"
 done
 
+# systemd-udev-settle is deprecated (and slows every boot); gyrod waits for its devices itself.
+if grep -q "^\(After\|Wants\|Requires\)=.*systemd-udev-settle" "$unit"; then fail "gyrod.service still orders itself after systemd-udev-settle"; fi
+
 # How exposed the service is, as systemd rates it (0 safe .. 10 unsafe).
 exposure=$(cd "$work" && systemd-analyze security --offline=yes "$work/gyrod.service" 2>/dev/null |
            sed -n 's/.*Overall exposure level for gyrod.service: \([0-9.]*\).*/\1/p')
