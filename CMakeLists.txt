@@ -48,6 +48,10 @@ add_subdirectory(link)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 
+# Man pages from the docs (pandoc) and the install() rules (cmake --install, debian/).
+include(GyrodManPages)
+include(GyrodInstall)
+
 # Support for the tests and the benches (the counting allocator).
 if(GYROD_BUILD_TESTS OR GYROD_BUILD_BENCH)
   add_subdirectory(tests/support)

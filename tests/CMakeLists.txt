@@ -60,3 +60,12 @@ if(CLANG_FORMAT)
             -P ${PROJECT_SOURCE_DIR}/cmake/CheckFormat.cmake)
   set_tests_properties(lint.clang_format PROPERTIES LABELS "lint;no_sanitizer")
 endif()
+
+# The man pages generated from the docs (cmake/GyrodManPages.cmake) render cleanly and
+# cover the programs' options and the config's sections.
+if(GYROD_BUILD_MAN)
+  add_test(NAME docs.man_pages
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/man_pages_test.sh ${PROJECT_BINARY_DIR}/man $<TARGET_FILE:gyrod>
+            $<TARGET_FILE:gyroctl> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.man_pages PROPERTIES LABELS "docs;no_sanitizer" SKIP_RETURN_CODE 77)
+endif()
