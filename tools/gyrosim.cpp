@@ -131,8 +131,12 @@ std::string field_effects(const gyrod::sim::SceneParams& s) {
   std::string out;
   char item[160];
   auto add = [&](const char* format, auto... values) {
-    std::snprintf(item, sizeof item, format, values...);
-    out += item;
+    if constexpr (sizeof...(values) == 0) {
+      out += format;  // a text without arguments is not a format (-Wformat-security)
+    } else {
+      std::snprintf(item, sizeof item, format, values...);
+      out += item;
+    }
   };
   if (s.distortion.k1 != 0.0 || s.distortion.k2 != 0.0) {
     add(" distortion k1 %+.3f k2 %+.3f about centre %+.0f/%+.0f px;", s.distortion.k1, s.distortion.k2,

@@ -71,7 +71,12 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out,
 /// Writes the criterion text (printf-style, truncated to the fixed buffer).
 template <typename... Args>
 void set_criterion(FitEstimate& out, const char* format, Args... args) {
-  std::snprintf(out.criterion.data(), out.criterion.size(), format, args...);
+  if constexpr (sizeof...(Args) == 0) {
+    // A text without arguments is copied, not interpreted (-Wformat-security).
+    std::snprintf(out.criterion.data(), out.criterion.size(), "%s", format);
+  } else {
+    std::snprintf(out.criterion.data(), out.criterion.size(), format, args...);
+  }
 }
 
 /// An "acquiring" estimate: counts only, every parameter absent; the caller then sets the
