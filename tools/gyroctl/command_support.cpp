@@ -1,6 +1,9 @@
 #include "tools/gyroctl/command_support.hpp"
 
+#include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -71,6 +74,26 @@ int guarded(const std::string& name, const std::function<int()>& body) {
 
 void exit_with(int code) {
   if (code != 0) throw CLI::RuntimeError(code);
+}
+
+void write_file_whole(const std::string& path, const std::string& text, bool force) {
+  namespace fs = std::filesystem;
+  if (!force && fs::exists(path)) {
+    throw InputError("-o " + path + ": the file exists; choose another name or add --force");
+  }
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw SystemError("cannot write " + partial, errno != 0 ? errno : EIO);
+  }
+  std::error_code error;
+  fs::rename(partial, path, error);
+  if (error) {
+    fs::remove(partial, error);
+    throw SystemError("cannot create " + path, EIO);
+  }
 }
 
 }  // namespace gyrod::tools::gyroctl

@@ -34,6 +34,9 @@ void add_metadata(const MetadataOptions& metadata, nlohmann::json& request);
 
 /// Runs `body`; prints what went wrong as "gyroctl NAME: ..." and returns the exit status.
 int guarded(const std::string& name, const std::function<int()>& body);
+/// Writes `text` to `path` whole or not at all (PATH.partial, then renamed); an existing
+/// file only with `force` (else InputError naming -o and the fix).
+void write_file_whole(const std::string& path, const std::string& text, bool force);
 /// In a CLI11 callback: ends gyroctl with `code` unless it is 0.
 void exit_with(int code);
 

@@ -52,25 +52,6 @@ json summary_json(const daemon::SummaryRecord& s) {
   return json::parse(w.view());
 }
 
-void write_whole(const std::string& path, const std::string& text, bool force) {
-  if (!force && fs::exists(path)) {
-    throw InputError("-o " + path + ": the file exists; choose another name or add --force");
-  }
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw SystemError("cannot write " + partial, errno != 0 ? errno : EIO);
-  }
-  std::error_code error;
-  fs::rename(partial, path, error);
-  if (error) {
-    fs::remove(partial, error);
-    throw SystemError("cannot create " + path, EIO);
-  }
-}
-
 int run_evaluate(const EvaluateOptions& o) {
   // gyrod's pipeline logs what a service log needs; here only what goes wrong.
   daemon::log::init();
@@ -161,7 +142,7 @@ int run_evaluate(const EvaluateOptions& o) {
   if (to_stdout) {
     std::cout << text;
   } else {
-    write_whole(o.output, text, o.force);
+    write_file_whole(o.output, text, o.force);
     info << "wrote the measurement set to " << o.output << '\n';
   }
   info << export_report(reply) << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';

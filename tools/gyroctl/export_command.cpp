@@ -33,26 +33,6 @@ struct ExportOptions {
   bool json = false;
 };
 
-// Written whole or not at all: a partial file never sits under FILE's name.
-void write_file(const std::string& path, const std::string& text, bool force) {
-  if (!force && fs::exists(path)) {
-    throw InputError("-o " + path + ": the file exists; choose another name or add --force");
-  }
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw SystemError("cannot write " + partial, errno != 0 ? errno : EIO);
-  }
-  std::error_code error;
-  fs::rename(partial, path, error);
-  if (error) {
-    fs::remove(partial, error);
-    throw SystemError("cannot create " + path, EIO);
-  }
-}
-
 int run_export(const ExportOptions& o) {
   GyrodClient client(resolve_socket_path(o.socket));
   nlohmann::json reply;
@@ -79,7 +59,7 @@ int run_export(const ExportOptions& o) {
   if (to_stdout) {
     std::cout << text;
   } else {
-    write_file(o.output, text, o.force);
+    write_file_whole(o.output, text, o.force);
     info << "wrote the measurement set to " << o.output << '\n';
   }
   info << export_report(reply) << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';
