@@ -564,8 +564,11 @@ PopResult Capture::pop(Frame& frame, std::chrono::milliseconds timeout) {
       frame.slot_ = slot;
     }
     cv::Mat unused;
+    const bool band = ticket.raw.format.pixel_format == PixelFormat::mjpeg;
     const DecodeStatus status =
-        decoder_.decode(ticket.raw.format, ticket.raw.bytes, slot >= 0 ? lease_->slot(slot) : unused, frame.grey_);
+        decoder_.decode(ticket.raw.format, ticket.raw.bytes, slot >= 0 ? lease_->slot(slot) : unused, frame.grey_,
+                        band ? decode_rows_ : codec::RowBands{});
+    frame.decoded_rows_ = band ? decode_rows_.clipped(frame.grey_.rows) : codec::RowBands{};
     if (status != DecodeStatus::ok) {
       ++corrupt_decode_;
       frame.release();

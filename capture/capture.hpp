@@ -105,6 +105,12 @@ class Capture {
   /// for the next good frame. `ended` once a replay has delivered its last frame.
   PopResult pop(Frame& frame, std::chrono::milliseconds timeout);
 
+  /// Processing thread only: the rows the frames popped from now on need (empty, the
+  /// default: all). MJPEG frames are then decoded in these rows only, the others set
+  /// to kOutsideBandDn (GreyDecoder); Frame::decoded_rows() says which. GREY and YUYV
+  /// frames stay whole.
+  void set_decode_rows(const codec::RowBands& rows) { decode_rows_ = rows; }
+
   // Any thread.
   [[nodiscard]] CaptureState state() const { return state_.load(); }
   [[nodiscard]] CaptureCounters counters() const;
@@ -198,6 +204,7 @@ class Capture {
 
   // Processing thread only.
   GreyDecoder decoder_;
+  codec::RowBands decode_rows_;
   bool consumer_ended_ = false;
 
   std::thread thread_;  // last: started once everything above exists

@@ -14,6 +14,7 @@ Frame& Frame::operator=(Frame&& other) noexcept {
     index_ = other.index_;
     slot_ = std::exchange(other.slot_, -1);
     grey_ = std::move(other.grey_);
+    decoded_rows_ = other.decoded_rows_;
     raw_ = other.raw_;
     lost_ = other.lost_;
   }
@@ -23,6 +24,7 @@ Frame& Frame::operator=(Frame&& other) noexcept {
 void Frame::release() {
   if (!lease_) return;
   grey_.release();  // a view into the lease's mappings (GREY) or a decode slot
+  decoded_rows_.clear();
   raw_.bytes = {};
   lease_->give_back(generation_, index_, slot_);
   slot_ = -1;

@@ -12,6 +12,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "capture/raw_buffer.hpp"
+#include "codec/row_bands.hpp"
 
 namespace gyrod::capture {
 
@@ -30,6 +31,9 @@ class Frame {
   [[nodiscard]] bool valid() const { return lease_ != nullptr; }
   /// CV_8UC1; rows may be padded (step >= cols). Valid until release().
   [[nodiscard]] const cv::Mat& grey() const { return grey_; }
+  /// The rows of grey() that hold the image (Capture::set_decode_rows): empty, all of
+  /// them; else the others are kOutsideBandDn (capture/grey_decoder.hpp).
+  [[nodiscard]] const codec::RowBands& decoded_rows() const { return decoded_rows_; }
   /// Rebased: 0 for the first frame of the capture; gaps are lost frames.
   [[nodiscard]] std::int64_t sequence() const { return raw_.sequence; }
   /// Seconds on the driver's monotonic clock (start of exposure for uvcvideo); for a
@@ -49,6 +53,7 @@ class Frame {
   std::uint32_t index_ = 0;
   int slot_ = -1;
   cv::Mat grey_;
+  codec::RowBands decoded_rows_;
   RawBuffer raw_;
   std::int64_t lost_ = 0;
 };

@@ -1,6 +1,10 @@
 #include "capture/grey_decoder.hpp"
 
+#include <cstring>
+
 #include <opencv2/core.hpp>
+
+#include "core/readout/pointer_readout.hpp"
 
 namespace gyrod::capture {
 
@@ -23,7 +27,7 @@ GreyDecoder::GreyDecoder() : jpeg_(codec::make_jpeg_decompressor()) {
 }
 
 DecodeStatus GreyDecoder::decode(const FrameFormat& format, std::span<const std::uint8_t> bytes, cv::Mat& scratch,
-                                 cv::Mat& out) {
+                                 cv::Mat& out, const codec::RowBands& rows) {
   const int width = static_cast<int>(format.width_px);
   const int height = static_cast<int>(format.height_px);
   auto* data = const_cast<std::uint8_t*>(bytes.data());  // cv::Mat has no const view; never written through
@@ -46,6 +50,11 @@ DecodeStatus GreyDecoder::decode(const FrameFormat& format, std::span<const std:
       return DecodeStatus::ok;
     }
     case PixelFormat::mjpeg: {
+      if (!rows.empty() && rows.clipped(height).rows() < height) {
+        const DecodeStatus status = decode_band(bytes, width, height, rows, scratch);
+        if (status == DecodeStatus::ok) out = scratch;
+        return status;
+      }
       int w = 0;
       int h = 0;
       int subsampling = 0;
@@ -67,6 +76,47 @@ DecodeStatus GreyDecoder::decode(const FrameFormat& format, std::span<const std:
     }
   }
   return DecodeStatus::too_small;
+}
+
+DecodeStatus GreyDecoder::decode_band(std::span<const std::uint8_t> bytes, int width, int height,
+                                      const codec::RowBands& rows, cv::Mat& scratch) {
+  if (width <= 0 || height <= 0) return DecodeStatus::wrong_size;
+  scratch.create(height, width, CV_8UC1);
+  const codec::RowBands band = rows.clipped(height);
+  switch (band_.decode_grey(bytes, width, height, band, scratch.data, scratch.step[0])) {
+    case codec::BandDecodeStatus::ok:
+      break;
+    case codec::BandDecodeStatus::wrong_size:
+      return DecodeStatus::wrong_size;
+    case codec::BandDecodeStatus::corrupt:
+      last_jpeg_error_.assign(band_.last_error());
+      return DecodeStatus::corrupt_jpeg;
+  }
+  // Everything outside the band is marked, never left from an earlier frame.
+  int y = 0;
+  const auto mark = [&](int end) {
+    if (end > y) std::memset(scratch.ptr(y), kOutsideBandDn, scratch.step[0] * static_cast<std::size_t>(end - y));
+  };
+  for (const codec::RowRange& r : band.ranges()) {
+    mark(r.begin);
+    y = r.end;
+  }
+  mark(height);
+  return DecodeStatus::ok;
+}
+
+codec::RowBands readout_rows(const core::readout::PointerReadout& readout, const core::readout::PointerReading& last) {
+  using core::readout::ReadoutStatus;
+  codec::RowBands rows;
+  if (last.status == ReadoutStatus::empty_frame || last.status == ReadoutStatus::wrong_type ||
+      last.status == ReadoutStatus::wrong_size) {
+    return rows;
+  }
+  const core::readout::PixelRange pointer = readout.config().pointer_rows;
+  const core::readout::PixelRange ticks = readout.tick_rows();
+  rows.add(pointer.begin, pointer.end);
+  if (!ticks.empty() && !rows.add(ticks.begin, ticks.end)) rows.clear();  // two ranges always fit
+  return rows;
 }
 
 }  // namespace gyrod::capture

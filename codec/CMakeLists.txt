@@ -4,12 +4,17 @@
 # -> core (errors only)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng16)
 pkg_check_modules(LIBEXIF REQUIRED IMPORTED_TARGET libexif)
+# libjpeg-turbo's libjpeg API (libjpeg62-turbo-dev): partial decoding of MJPEG frames
+# (jpeg_skip_scanlines), which TurboJPEG 2.1 does not offer (jpeg_band_decoder.hpp)
+pkg_check_modules(LIBJPEG REQUIRED IMPORTED_TARGET libjpeg)
 
 add_library(gyrod_codec STATIC
   turbojpeg_handle.cpp
   image_kind.cpp
   image_limits.cpp
   jpeg_codec.cpp
+  jpeg_band_decoder.cpp
+  row_bands.cpp
   exif_orientation.cpp
   png_codec.cpp
   pnm_codec.cpp
@@ -17,4 +22,4 @@ add_library(gyrod_codec STATIC
 gyrod_target_defaults(gyrod_codec)
 target_link_libraries(gyrod_codec
   PUBLIC gyrod_core ext::opencv_core PkgConfig::TURBOJPEG
-  PRIVATE ext::opencv_imgproc PkgConfig::LIBPNG PkgConfig::LIBEXIF)
+  PRIVATE ext::opencv_imgproc PkgConfig::LIBPNG PkgConfig::LIBEXIF PkgConfig::LIBJPEG)

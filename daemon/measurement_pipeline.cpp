@@ -1,6 +1,8 @@
 #include "daemon/measurement_pipeline.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 
 #include "daemon/log.hpp"
@@ -114,6 +116,9 @@ MeasurementPipeline::MeasurementPipeline(const config::Config& config)
       options_(capture_options(config)),
       readout_(readout_config(config)) {
   options_.log = log::write_capture;
+  if (const char* decode = std::getenv("GYROD_MJPEG_DECODE"); decode != nullptr && std::strcmp(decode, "full") == 0) {
+    band_decode_ = false;
+  }
   // The capture logs its own transitions; the daemon only needs the state for STATUS.
   options_.on_state = [this](capture::CaptureState state, std::string_view) {
     capture_state_.store(state, std::memory_order_relaxed);
@@ -133,6 +138,7 @@ MeasurementPipeline::~MeasurementPipeline() {
 void MeasurementPipeline::start(Heartbeat& heartbeat) {
   heartbeat_ = &heartbeat;
   capture_ = capture::open_capture(source_, options_);
+  if (!band_decode_) log::info("GYROD_MJPEG_DECODE=full: MJPEG frames are decoded whole, not only the readout's rows");
 }
 
 void MeasurementPipeline::stop() {
@@ -198,6 +204,8 @@ StepResult MeasurementPipeline::next(std::chrono::milliseconds timeout, Pipeline
   record.seq = frame.sequence();
   out.source_frames_lost = frame.frames_lost();
   fill_reading(frame, record);
+  // The next MJPEG frame is decoded in the rows the readout reads (all while it has none).
+  if (band_decode_) capture_->set_decode_rows(capture::readout_rows(readout_, reading_));
   if (tap_ != nullptr) tap_->on_frame(frame.raw());
   const double timestamp_s = frame.timestamp_s();
   frame.release();  // the buffer goes back to the driver before the fit runs
@@ -284,6 +292,7 @@ void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {
   feed_.reset(*fitter_);
   first_timestamp_s_.reset();
   readout_.reset();
+  if (capture_) capture_->set_decode_rows({});  // the first frame whole: its tick rows may be searched
   scale_checked_ = false;
 }
 

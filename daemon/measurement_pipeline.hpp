@@ -7,6 +7,13 @@
 // Real-time path (next()): one pop from the SPSC queue, the readout into a reading
 // owned here, one fitter sample, and the record filled in place: no allocation after
 // warm-up, no lock shared with the capture thread.
+//
+// MJPEG band decode: after each frame the capture is told the rows the readout reads
+// (capture::readout_rows: pointer rows and tick rows), and only those are decoded from
+// the next MJPEG frame; the first frame of a measurement is decoded whole (the tick
+// rows may be searched in it). Snapshots and recordings take the raw buffer, never
+// these frames. GYROD_MJPEG_DECODE=full in the environment decodes every frame whole
+// (for comparison: bench_daemon_live_cpu).
 
 #include <atomic>
 #include <functional>
@@ -72,6 +79,7 @@ class MeasurementPipeline final : public Pipeline {
   bool have_last_timestamp_ = false;
   FitFeed feed_;
   bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
+  bool band_decode_ = true;     ///< MJPEG: decode only the readout's rows (GYROD_MJPEG_DECODE)
   int wrong_size_cols_ = -1;    ///< the frame size last reported as unreadable
   int wrong_size_rows_ = -1;
 };

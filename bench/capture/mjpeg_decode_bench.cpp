@@ -1,6 +1,9 @@
 // MJPEG 640x480 to 8-bit grey (issue 6 target: <= 0.5 ms median), timed per frame on
 // UVC-style MJPEG (YCbCr 4:2:2, no Huffman tables) of the simulator's hard scene, with
 // the decoder the processing thread uses. A full colour decode is shown for comparison.
+// Band decode (issue 15 target: <= 0.25 ms median at q95): only the rows the pointer
+// readout reads (capture::readout_rows: pointer rows and the tick rows it found in a
+// first, full frame), as the daemon decodes every frame after a measurement's first.
 //   bench_capture_mjpeg_decode [frames]   (default 3000)
 #include <algorithm>
 #include <chrono>
@@ -15,6 +18,28 @@
 #include "capture/grey_decoder.hpp"
 #include "capture/mjpeg_encoder.hpp"
 #include "codec/turbojpeg_handle.hpp"
+#include "core/readout/pointer_readout.hpp"
+#include "sim/scene_params.hpp"
+
+namespace {
+
+// The rows the daemon's readout reads in the simulator's hard scene: its config as
+// daemon/pipeline_settings.cpp maps the `sim` source, fed one full frame.
+gyrod::codec::RowBands readout_band(const cv::Mat& first_frame) {
+  gyrod::sim::SceneParams scene;
+  gyrod::sim::apply_scene_preset(scene, "hard");
+  gyrod::core::readout::ReadoutConfig config;
+  config.scale = {scene.scale.zero_px, scene.scale.px_per_incr, scene.scale.sign};
+  config.pointer_rows = {scene.pointer_top_px, scene.pointer_bottom_px};
+  config.polarity = scene.polarity == gyrod::sim::Polarity::bright_on_dark ? gyrod::core::readout::Polarity::bright
+                                                                           : gyrod::core::readout::Polarity::dark;
+  gyrod::core::readout::PointerReadout readout(config);
+  gyrod::core::readout::PointerReading reading;
+  readout.process(first_frame, reading);
+  return gyrod::capture::readout_rows(readout, reading);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace gyrod::capture;
@@ -46,6 +71,29 @@ int main(int argc, char** argv) {
       grey_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       if (status != DecodeStatus::ok) {
         std::fprintf(stderr, "decode failed: %s\n", decoder.last_jpeg_error().c_str());
+        return 1;
+      }
+    }
+    // Band decode: the readout's rows only, the rest marked (as Capture::pop does it).
+    const gyrod::codec::RowBands band = readout_band(out);
+    cv::Mat band_scratch;
+    cv::Mat band_out;
+    std::vector<double> band_ms;
+    for (int i = 0; i < count; ++i) {
+      const auto& jpeg = jpegs[static_cast<std::size_t>(i) % jpegs.size()];
+      const auto t0 = Clock::now();
+      const auto status = decoder.decode(format, jpeg, band_scratch, band_out, band);
+      band_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      if (status != DecodeStatus::ok) {
+        std::fprintf(stderr, "band decode failed: %s\n", decoder.last_jpeg_error().c_str());
+        return 1;
+      }
+    }
+    // The band's rows must be the full decode's (checked here too, on the last frame).
+    decoder.decode(format, jpegs[static_cast<std::size_t>(count - 1) % jpegs.size()], scratch, out);
+    for (const auto& r : band.ranges()) {
+      if (cv::norm(band_out.rowRange(r.begin, r.end), out.rowRange(r.begin, r.end), cv::NORM_INF) != 0.0) {
+        std::fprintf(stderr, "band decode differs from the full decode in rows %d-%d\n", r.begin, r.end);
         return 1;
       }
     }
@@ -93,6 +141,20 @@ int main(int argc, char** argv) {
         "    with TJFLAG_FASTDCT -> grey: median %.3f ms, p99 %.3f ms; differs from the accurate IDCT by "
         "max %.0f DN, mean |d| %.3f DN\n",
         bench::quantile(fast_ms, 0.5), bench::quantile(fast_ms, 0.99), fast_max_dn, fast_mean_abs_dn);
+    char rows[96] = "";
+    int at = 0;
+    for (const auto& r : band.ranges()) {
+      at += std::snprintf(rows + at, sizeof rows - static_cast<std::size_t>(at), "%s%d-%d", at > 0 ? ", " : "", r.begin,
+                          r.end - 1);
+    }
+    const double band_median = bench::quantile(band_ms, 0.5);
+    std::printf(
+        "    band decode (readout rows %s: %d of 480) -> grey: median %.3f ms, p99 %.3f ms   "
+        "full: median %.3f ms, p99 %.3f ms%s\n",
+        rows, band.rows(), band_median, bench::quantile(band_ms, 0.99), median, p99,
+        quality == 95 ? (band_median <= 0.25 ? "   target (issue 15) <= 0.25 ms median: met"
+                                             : "   target (issue 15) <= 0.25 ms median: MISSED")
+                      : "");
   }
   return 0;
 }

@@ -1,27 +1,40 @@
-// bench_daemon_live_cpu: issue 7's "<= 2 % of one core at live 25 fps". The shipped
-// gyrod as the service runs (socket, journal, one WATCH client reading every frame),
-// pinned to one core, replaying a native 640x480 GREY recording of a simulated gyro
-// measurement with real-time pacing: 25 fps through the fake V4L2 device, the capture
-// thread, the readout, the fitter, the journal and the socket. A recording, not the
-// `sim` source: the simulator renders each frame (~1 ms), which a camera does not cost.
+// bench_daemon_live_cpu: issue 7's "<= 2 % of one core at live 25 fps" (GREY) and
+// issue 15's "<= 1 % of one core at 25 fps MJPEG". The shipped gyrod as the service
+// runs (socket, journal, one WATCH client reading every frame), pinned to one core,
+// replaying a native 640x480 recording of a simulated gyro measurement with real-time
+// pacing: 25 fps through the fake V4L2 device, the capture thread, the decode, the
+// readout, the fitter, the journal and the socket. A recording, not the `sim` source:
+// the simulator renders each frame (~1 ms), which a camera does not cost; for MJPEG the
+// recording holds the JPEGs a UVC camera sends (q95, 4:2:2, no Huffman tables), so the
+// encode is not in gyrod either. Cases: GREY; MJPEG with band decode (gyrod's default:
+// only the readout's rows); MJPEG decoded whole (GYROD_MJPEG_DECODE=full), to compare.
 // The figure is the process's CPU time (utime + stime of all threads, /proc/PID/stat)
 // over a window that starts once frames flow plus a warm-up, per thread too.
-//   bench_daemon_live_cpu [seconds]   (window, default 20; the recording is 10 s longer)
+//   bench_daemon_live_cpu [seconds] [grey|mjpeg|all]
+//     window, default 20 (each recording is 10 s longer); cases, default all
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
+#include <linux/videodev2.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include "bench/daemon/daemon_bench_support.hpp"
+#include "capture/mjpeg_encoder.hpp"
+#include "capture/recording_writer.hpp"
+#include "sim/measurement_simulator.hpp"
 
 namespace {
 
@@ -47,26 +60,69 @@ std::string thread_name(pid_t pid, int tid) {
   return name;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const double window_s = argc > 1 ? std::atof(argv[1]) : 20.0;
-  if (window_s < 5.0) {
-    std::fprintf(stderr, "usage: bench_daemon_live_cpu [window seconds >= 5, default 20]\n");
-    return 2;
+// The simulated measurement as a native MJPEG recording: what a UVC camera sends.
+std::int64_t write_mjpeg_recording(const fs::path& path, const gyrod::sim::SimulationParams& params, int quality) {
+  gyrod::sim::MeasurementSimulator simulator(params);
+  gyrod::capture::recording::Writer writer(path, {{"bench", "simulated gyro measurement, MJPEG"}}, 0.0);
+  gyrod::capture::MjpegEncoder encoder(quality, false);
+  cv::Mat image;
+  gyrod::capture::RawBuffer raw;
+  raw.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+  while (const auto frame = simulator.next()) {
+    simulator.render(*frame, image);
+    raw.format =
+        gyrod::capture::packed_format(gyrod::capture::PixelFormat::mjpeg, static_cast<std::uint32_t>(image.cols),
+                                      static_cast<std::uint32_t>(image.rows));
+    raw.bytes = encoder.encode(image.data, image.cols, static_cast<int>(image.step[0]), image.rows);
+    raw.sequence = frame->sequence;
+    raw.device_sequence = static_cast<std::uint32_t>(frame->sequence);
+    raw.timestamp_us = std::llround(frame->t_s * 1e6);
+    raw.driver_timestamp_sec = raw.timestamp_us / 1000000;
+    raw.driver_timestamp_usec = raw.timestamp_us % 1000000;
+    writer.append(raw);
   }
+  return writer.frames_written();
+}
+
+enum class Case { grey, mjpeg_band, mjpeg_full };
+
+struct Figure {
+  double percent = 0.0;
+  double fps = 0.0;
+  bool ok = false;
+};
+
+const char* describe(Case c) {
+  switch (c) {
+    case Case::grey:
+      return "GREY";
+    case Case::mjpeg_band:
+      return "MJPEG q95, band decode (default)";
+    case Case::mjpeg_full:
+      return "MJPEG q95, full decode (GYROD_MJPEG_DECODE=full)";
+  }
+  return "?";
+}
+
+Figure run_case(Case which, double window_s) {
   constexpr double kWarmUp_s = 3.0;
   ScratchDir dir("live-cpu");
   const auto frames_total = static_cast<std::int64_t>((window_s + kWarmUp_s + 7.0) * 25.0);
   const auto params = bench_simulation(frames_total);
   const auto recording = dir.path() / "gyro.gyrodrec";
-  write_sim_recording(recording, params);
+  if (which == Case::grey) {
+    write_sim_recording(recording, params);
+  } else {
+    write_mjpeg_recording(recording, params, 95);
+  }
   const auto config = write_config(dir.path(), params.scene,
                                    "[source]\nuri = \"replay:" + recording.string() + "\"\nspeed = \"realtime\"\n");
   const int cpu = static_cast<int>(std::thread::hardware_concurrency()) - 1;
 
+  if (which == Case::mjpeg_full) ::setenv("GYROD_MJPEG_DECODE", "full", 1);  // no other thread runs now
   GyrodProcess gyrod({"--config", config.string()}, (dir.path() / "gyrod.stdout").string(),
                      (dir.path() / "gyrod.stderr").string(), cpu);
+  ::unsetenv("GYROD_MJPEG_DECODE");
   auto client = connect_and_watch((dir.path() / "gyrod.sock").string(), std::chrono::seconds(20));
   std::atomic<long long> frames{0};
   std::atomic<bool> done{false};
@@ -108,7 +164,9 @@ int main(int argc, char** argv) {
 
   const double fps = static_cast<double>(frames1 - frames0) / wall;
   const double percent = 100.0 * (cpu1 - cpu0) / wall;
-  std::printf("gyrod (service: socket, journal, 1 WATCH client), pinned to CPU %d, replay of a 640x480 GREY\n", cpu);
+  std::printf("== %s\n", describe(which));
+  std::printf("gyrod (service: socket, journal, 1 WATCH client), pinned to CPU %d, replay of a 640x480 %s\n", cpu,
+              which == Case::grey ? "GREY" : "MJPEG");
   std::printf("recording at real-time pacing; window %.1f s after %.0f s of warm-up; exit status %d\n", wall, kWarmUp_s,
               status);
   std::printf("frames received by the client: %.2f fps\n", fps);
@@ -118,9 +176,48 @@ int main(int argc, char** argv) {
     const double s0 = before != threads0.end() ? before->second : 0.0;
     std::printf("%8d %-16s %12.2f\n", tid, names[tid].c_str(), 100.0 * (s1 - s0) / wall);
   }
-  std::printf("process CPU at live 25 fps: %.2f %% of one core (%.3f ms per frame); target (issue 7) <= 2 %%: %s\n",
-              percent, fps > 0 ? 1e3 * (cpu1 - cpu0) / (fps * wall) : 0.0, percent <= 2.0 ? "met" : "MISSED");
+  const double target = which == Case::grey ? 2.0 : 1.0;
+  std::printf("process CPU at live 25 fps: %.2f %% of one core (%.3f ms per frame); target (issue %s) <= %.0f %%: %s\n",
+              percent, fps > 0 ? 1e3 * (cpu1 - cpu0) / (fps * wall) : 0.0, which == Case::grey ? "7" : "15", target,
+              which == Case::mjpeg_full ? "(comparison only)" : (percent <= target ? "met" : "MISSED"));
   std::printf("(CPU time has the kernel's tick resolution, %ld Hz: +-%.2f %% over this window)\n",
               ::sysconf(_SC_CLK_TCK), 100.0 * 2.0 / static_cast<double>(::sysconf(_SC_CLK_TCK)) / wall);
-  return fps > 20.0 && status == 0 ? 0 : 1;
+  if (which == Case::mjpeg_full) {
+    std::ifstream err(dir.path() / "gyrod.stderr");
+    bool said = false;
+    for (std::string line; std::getline(err, line);)
+      said = said || line.find("GYROD_MJPEG_DECODE=full") != std::string::npos;
+    if (!said) {
+      std::printf("warning: gyrod did not say it decodes whole frames; this figure may be the band decode's\n");
+    }
+  }
+  return Figure{percent, fps, fps > 20.0 && status == 0};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double window_s = argc > 1 ? std::atof(argv[1]) : 20.0;
+  const std::string cases = argc > 2 ? argv[2] : "all";
+  if (window_s < 5.0 || (cases != "all" && cases != "grey" && cases != "mjpeg")) {
+    std::fprintf(stderr, "usage: bench_daemon_live_cpu [window seconds >= 5, default 20] [grey|mjpeg|all]\n");
+    return 2;
+  }
+  std::vector<Case> run;
+  if (cases != "mjpeg") run.push_back(Case::grey);
+  if (cases != "grey") {
+    run.push_back(Case::mjpeg_band);
+    run.push_back(Case::mjpeg_full);
+  }
+  bool ok = true;
+  std::vector<std::pair<Case, Figure>> figures;
+  for (const Case c : run) {
+    const Figure f = run_case(c, window_s);
+    figures.emplace_back(c, f);
+    ok = ok && f.ok;
+    std::printf("\n");
+  }
+  std::printf("summary, process CPU at live 25 fps (%% of one core):\n");
+  for (const auto& [c, f] : figures) std::printf("  %-50s %6.2f %%  (%.2f fps)\n", describe(c), f.percent, f.fps);
+  return ok ? 0 : 1;
 }

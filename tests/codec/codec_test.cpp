@@ -1,6 +1,7 @@
 // codec/: PNG, JPEG and PGM/PPM decoded to the grey OpenCV's imread(IMREAD_GRAYSCALE)
 // gives for the same bytes (the reader gyrod used before), encoders round-tripping,
-// damaged files refused with a reason, Exif orientation applied.
+// damaged files refused with a reason, Exif orientation applied. JPEG band decode: the
+// rows asked for as a full decode has them, for every sampling, other rows untouched.
 #include <cstring>
 #include <string>
 #include <vector>
@@ -12,9 +13,11 @@
 
 #include "codec/exif_orientation.hpp"
 #include "codec/image_kind.hpp"
+#include "codec/jpeg_band_decoder.hpp"
 #include "codec/jpeg_codec.hpp"
 #include "codec/png_codec.hpp"
 #include "codec/pnm_codec.hpp"
+#include "codec/row_bands.hpp"
 #include "core/error.hpp"
 
 namespace gyrod::codec {
@@ -241,6 +244,110 @@ TEST(Pnm, DamagedHeadersAndRastersAreRefusedNamingTheProblem) {
 // Issue 16: a header decided how much memory a decoder took (a PGM of 65535 x 65535
 // allocated 4 GiB before it found the raster missing). Now the size is checked first:
 // against the hard cap, and against the frame size where it is known.
+TEST(RowBands, RangesAreKeptSortedAndMergedWithinTheirCapacity) {
+  RowBands b;
+  EXPECT_TRUE(b.empty());
+  EXPECT_TRUE(b.add(240, 330));
+  EXPECT_TRUE(b.add(135, 215));
+  EXPECT_TRUE(b.add(10, 10));  // empty: ignored
+  ASSERT_EQ(b.ranges().size(), 2U);
+  EXPECT_EQ(b.ranges()[0], (RowRange{135, 215}));
+  EXPECT_EQ(b.ranges()[1], (RowRange{240, 330}));
+  EXPECT_EQ(b.rows(), 80 + 90);
+  EXPECT_TRUE(b.contains(135));
+  EXPECT_FALSE(b.contains(215));
+  EXPECT_TRUE(b.add(215, 240));  // touches both: one range
+  ASSERT_EQ(b.ranges().size(), 1U);
+  EXPECT_EQ(b.ranges()[0], (RowRange{135, 330}));
+  RowBands full;
+  for (int i = 0; i < RowBands::kMaxBands; ++i) EXPECT_TRUE(full.add(10 * i, 10 * i + 5));
+  const RowBands before = full;
+  EXPECT_FALSE(full.add(100, 105));  // a fifth range does not fit ...
+  EXPECT_TRUE(full == before);       // ... and changes nothing
+  EXPECT_TRUE(full.add(3, 22));      // merging three leaves room
+  EXPECT_EQ(full.ranges().size(), 2U);
+  const RowBands cut = b.clipped(200);
+  ASSERT_EQ(cut.ranges().size(), 1U);
+  EXPECT_EQ(cut.ranges()[0], (RowRange{135, 200}));
+  EXPECT_TRUE(b.clipped(100).empty());
+}
+
+// Grey, 4:4:4, 4:2:2 and 4:2:0 (16-row blocks), baseline and progressive: every band row
+// as JpegCodec's full decode has it, the rest of the buffer untouched.
+TEST(JpegBand, BandRowsAreTheFullDecodesForEverySampling) {
+  const cv::Mat grey = test_frame(120, 96);
+  cv::Mat bgr;
+  cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+  bgr += cv::Scalar(0, 20, 40);
+  struct Case {
+    const char* name;
+    std::vector<std::uint8_t> bytes;
+  };
+  const auto colour = [&bgr](int subsampling, int flags) {
+    auto tj = make_jpeg_compressor();
+    unsigned char* out = nullptr;  // TurboJPEG's buffer, copied and freed below
+    unsigned long size = 0;
+    EXPECT_EQ(tjCompress2(tj.get(), bgr.data, bgr.cols, static_cast<int>(bgr.step[0]), bgr.rows, TJPF_BGR, &out, &size,
+                          subsampling, 90, flags),
+              0);
+    std::vector<std::uint8_t> bytes(out, out + size);
+    tjFree(out);
+    return bytes;
+  };
+  const std::vector<Case> cases = {
+      {"grey", encoded(".jpg", grey, {cv::IMWRITE_JPEG_QUALITY, 95})},
+      {"4:4:4", colour(TJSAMP_444, 0)},
+      {"4:2:2", colour(TJSAMP_422, 0)},
+      {"4:2:0", colour(TJSAMP_420, 0)},
+      {"4:2:0 progressive", colour(TJSAMP_420, TJFLAG_PROGRESSIVE)},
+  };
+  RowBands rows;
+  ASSERT_TRUE(rows.add(5, 23));
+  ASSERT_TRUE(rows.add(40, 41));
+  ASSERT_TRUE(rows.add(97, 120));
+  JpegBandDecoder band;
+  JpegCodec codec;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    cv::Mat full;
+    codec.decode_grey(c.bytes, full);
+    cv::Mat out(120, 104, CV_8UC1, cv::Scalar(77));  // padded rows: stride 104
+    ASSERT_EQ(band.decode_grey(c.bytes, 96, 120, rows, out.data, out.step[0]), BandDecodeStatus::ok)
+        << band.last_error();
+    for (int y = 0; y < 120; ++y) {
+      const cv::Mat expected = rows.contains(y) ? full.row(y) : cv::Mat(1, 96, CV_8UC1, cv::Scalar(77));
+      ASSERT_EQ(max_difference(out.row(y).colRange(0, 96), expected), 0.0) << "row " << y;
+      ASSERT_EQ(max_difference(out.row(y).colRange(96, 104), cv::Mat(1, 8, CV_8UC1, cv::Scalar(77))), 0.0);
+    }
+    cv::Mat all(120, 96, CV_8UC1, cv::Scalar(0));
+    ASSERT_EQ(band.decode_grey(c.bytes, 96, 120, RowBands{}, all.data, all.step[0]), BandDecodeStatus::ok);
+    EXPECT_EQ(max_difference(all, full), 0.0);
+    EXPECT_EQ(band.decode_grey(c.bytes, 96, 121, rows, out.data, out.step[0]), BandDecodeStatus::wrong_size);
+  }
+}
+
+TEST(JpegBand, DamageIsAReasonNeverAThrowAndTheDecoderRecovers) {
+  const cv::Mat grey = test_frame(120, 96);
+  const std::vector<std::uint8_t> good = encoded(".jpg", grey);
+  RowBands rows;
+  ASSERT_TRUE(rows.add(60, 100));
+  JpegBandDecoder band;
+  cv::Mat out(120, 96, CV_8UC1);
+  ASSERT_EQ(band.decode_grey(good, 96, 120, rows, out.data, out.step[0]), BandDecodeStatus::ok);
+  const cv::Mat reference = out.clone();
+  const std::vector<std::uint8_t> cut(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(good.size() / 2));
+  EXPECT_EQ(band.decode_grey(cut, 96, 120, rows, out.data, out.step[0]), BandDecodeStatus::corrupt);
+  EXPECT_NE(band.last_error().find("Premature end"), std::string_view::npos) << band.last_error();
+  const std::vector<std::uint8_t> text = {'n', 'o', 't', ' ', 'a', ' ', 'J', 'P', 'E', 'G'};
+  EXPECT_EQ(band.decode_grey(text, 96, 120, rows, out.data, out.step[0]), BandDecodeStatus::corrupt);
+  EXPECT_FALSE(band.last_error().empty());
+  EXPECT_EQ(band.decode_grey({}, 96, 120, rows, out.data, out.step[0]), BandDecodeStatus::corrupt);
+  out.setTo(0);
+  ASSERT_EQ(band.decode_grey(good, 96, 120, rows, out.data, out.step[0]), BandDecodeStatus::ok);
+  EXPECT_EQ(max_difference(out.rowRange(60, 100), reference.rowRange(60, 100)), 0.0);
+  EXPECT_TRUE(band.last_error().empty());
+}
+
 TEST(ImageLimits, SizesAreCheckedBeforeDecoding) {
   cv::Mat grey;
   cv::Mat scratch;
