@@ -17,6 +17,7 @@
 #include "bench_support.hpp"
 #include "capture/grey_decoder.hpp"
 #include "capture/mjpeg_encoder.hpp"
+#include "codec/jpeg_band_decoder.hpp"
 #include "codec/turbojpeg_handle.hpp"
 #include "core/readout/pointer_readout.hpp"
 #include "sim/scene_params.hpp"
@@ -63,29 +64,48 @@ int main(int argc, char** argv) {
     GreyDecoder decoder;
     cv::Mat scratch;
     cv::Mat out;
-    std::vector<double> grey_ms;
-    for (int i = 0; i < count; ++i) {
-      const auto& jpeg = jpegs[static_cast<std::size_t>(i) % jpegs.size()];
-      const auto t0 = Clock::now();
-      const auto status = decoder.decode(format, jpeg, scratch, out);
-      grey_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-      if (status != DecodeStatus::ok) {
-        std::fprintf(stderr, "decode failed: %s\n", decoder.last_jpeg_error().c_str());
-        return 1;
-      }
+    if (decoder.decode(format, jpegs.front(), scratch, out) != DecodeStatus::ok) {
+      std::fprintf(stderr, "decode failed: %s\n", decoder.last_jpeg_error().c_str());
+      return 1;
     }
-    // Band decode: the readout's rows only, the rest marked (as Capture::pop does it).
+    // Full and band decode (the readout's rows only, the rest marked, as Capture::pop
+    // does it) take turns frame by frame, so that both see the same load; beside them,
+    // libjpeg's part of the band (no marking of the other rows) and its fixed cost per
+    // frame (header, tables, set-up: row 0 only).
     const gyrod::codec::RowBands band = readout_band(out);
+    gyrod::codec::RowBands first_row;
+    first_row.add(0, 1);
+    gyrod::codec::JpegBandDecoder libjpeg;
     cv::Mat band_scratch;
     cv::Mat band_out;
+    cv::Mat libjpeg_out(480, 640, CV_8UC1);
+    std::vector<double> grey_ms;
     std::vector<double> band_ms;
+    std::vector<double> libjpeg_ms;
+    std::vector<double> setup_ms;
+    const auto timed = [](std::vector<double>& into, const auto& work) {
+      const auto t0 = Clock::now();
+      const bool ok = work();
+      into.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      return ok;
+    };
     for (int i = 0; i < count; ++i) {
       const auto& jpeg = jpegs[static_cast<std::size_t>(i) % jpegs.size()];
-      const auto t0 = Clock::now();
-      const auto status = decoder.decode(format, jpeg, band_scratch, band_out, band);
-      band_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-      if (status != DecodeStatus::ok) {
-        std::fprintf(stderr, "band decode failed: %s\n", decoder.last_jpeg_error().c_str());
+      const bool ok =
+          timed(grey_ms, [&] { return decoder.decode(format, jpeg, scratch, out) == DecodeStatus::ok; }) &&
+          timed(band_ms,
+                [&] { return decoder.decode(format, jpeg, band_scratch, band_out, band) == DecodeStatus::ok; }) &&
+          timed(libjpeg_ms,
+                [&] {
+                  return libjpeg.decode_grey(jpeg, 640, 480, band, libjpeg_out.data, libjpeg_out.step[0]) ==
+                         gyrod::codec::BandDecodeStatus::ok;
+                }) &&
+          timed(setup_ms, [&] {
+            return libjpeg.decode_grey(jpeg, 640, 480, first_row, libjpeg_out.data, libjpeg_out.step[0]) ==
+                   gyrod::codec::BandDecodeStatus::ok;
+          });
+      if (!ok) {
+        std::fprintf(stderr, "decode failed: %s\n", decoder.last_jpeg_error().c_str());
         return 1;
       }
     }
@@ -155,6 +175,10 @@ int main(int argc, char** argv) {
         quality == 95 ? (band_median <= 0.25 ? "   target (issue 15) <= 0.25 ms median: met"
                                              : "   target (issue 15) <= 0.25 ms median: MISSED")
                       : "");
+    std::printf(
+        "      libjpeg's part (no marking of the other %d rows): median %.3f ms; its fixed cost per frame (header, "
+        "tables: row 0 only): median %.3f ms\n",
+        480 - band.rows(), bench::quantile(libjpeg_ms, 0.5), bench::quantile(setup_ms, 0.5));
   }
   return 0;
 }

@@ -271,10 +271,12 @@ struct BandCase {
 // daemon does them (the first frame whole, then readout_rows()). The band readout's
 // frames get fresh noise outside the band every frame: a read there would show.
 TEST(GreyDecoder, ReadoutGivesTheSameReadingsFromBandDecodesAsFromFullDecodes) {
+  // The default scene: the ticks (rows 135-215) above the pointer rows (240-330), so
+  // the band is two ranges and a read of the rows between or around them would show.
   sim::SimulationParams params;
-  sim::apply_scene_preset(params.scene, "hard");
-  params.timing.duration_s = 6.0;
+  params.timing.duration_s = 5.0;
   const sim::SceneParams& scene = params.scene;
+  ASSERT_LT(scene.tick_bottom_px, scene.pointer_top_px);
   const BandCase cases[] = {
       {"ticks mode, tick rows found", core::readout::ScaleMode::ticks, true, {}, true},
       {"ticks mode, tick rows configured",
@@ -321,6 +323,7 @@ TEST(GreyDecoder, ReadoutGivesTheSameReadingsFromBandDecodesAsFromFullDecodes) {
       ASSERT_EQ(decoder.decode(f, bytes, band_scratch, band, rows), DecodeStatus::ok);
       if (!rows.empty()) {
         ++banded;
+        EXPECT_EQ(rows.ranges().size(), c.expect_ticks ? 2U : 1U);
         EXPECT_LT(rows.rows(), band.rows);
         for (int y = 0; y < band.rows; ++y) {
           if (rows.contains(y)) continue;
