@@ -12,7 +12,8 @@
 
 namespace gyrod::codec {
 
-namespace {
+// Named (not anonymous): JpegBandDecoder::State holds one.
+namespace jpeg_band_detail {
 
 // libjpeg's error manager, extended with where error_exit() jumps and its message. `pub`
 // first: libjpeg hands back a pointer to it, which is a pointer to the whole.
@@ -21,6 +22,12 @@ struct ErrorManager {
   std::jmp_buf jump;
   char message[JMSG_LENGTH_MAX];
 };
+
+}  // namespace jpeg_band_detail
+
+namespace {
+
+using jpeg_band_detail::ErrorManager;
 
 ErrorManager& manager_of(j_common_ptr cinfo) {
   return *reinterpret_cast<ErrorManager*>(cinfo->err);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
@@ -110,7 +117,7 @@ int guarded_create(j_decompress_ptr cinfo, ErrorManager& errors) {
 
 struct JpegBandDecoder::State {
   jpeg_decompress_struct cinfo{};
-  ErrorManager errors{};
+  jpeg_band_detail::ErrorManager errors{};
   bool created = false;
 };
 

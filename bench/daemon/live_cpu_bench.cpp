@@ -88,6 +88,7 @@ enum class Case { grey, mjpeg_band, mjpeg_full };
 
 struct Figure {
   double percent = 0.0;
+  double fake_device_percent = 0.0;  ///< the fake V4L2 device's thread: the camera's stand-in, not gyrod's work
   double fps = 0.0;
   bool ok = false;
 };
@@ -171,10 +172,12 @@ Figure run_case(Case which, double window_s) {
               status);
   std::printf("frames received by the client: %.2f fps\n", fps);
   std::printf("%8s %-16s %12s\n", "tid", "thread", "% of a core");
+  double fake_device_percent = 0.0;
   for (const auto& [tid, s1] : threads1) {
     const auto before = threads0.find(tid);
     const double s0 = before != threads0.end() ? before->second : 0.0;
     std::printf("%8d %-16s %12.2f\n", tid, names[tid].c_str(), 100.0 * (s1 - s0) / wall);
+    if (names[tid] == "gyrod-fake-v4l2") fake_device_percent += 100.0 * (s1 - s0) / wall;
   }
   const double target = which == Case::grey ? 2.0 : 1.0;
   std::printf("process CPU at live 25 fps: %.2f %% of one core (%.3f ms per frame); target (issue %s) <= %.0f %%: %s\n",
@@ -191,7 +194,7 @@ Figure run_case(Case which, double window_s) {
       std::printf("warning: gyrod did not say it decodes whole frames; this figure may be the band decode's\n");
     }
   }
-  return Figure{percent, fps, fps > 20.0 && status == 0};
+  return Figure{percent, fake_device_percent, fps, fps > 20.0 && status == 0};
 }
 
 }  // namespace
@@ -217,7 +220,12 @@ int main(int argc, char** argv) {
     ok = ok && f.ok;
     std::printf("\n");
   }
-  std::printf("summary, process CPU at live 25 fps (%% of one core):\n");
-  for (const auto& [c, f] : figures) std::printf("  %-50s %6.2f %%  (%.2f fps)\n", describe(c), f.percent, f.fps);
+  std::printf(
+      "summary, process CPU at live 25 fps (%% of one core; without the fake device's thread, which stands\n"
+      "in for the camera and its driver):\n");
+  for (const auto& [c, f] : figures) {
+    std::printf("  %-50s %6.2f %%  (%5.2f %% without the fake device; %.2f fps)\n", describe(c), f.percent,
+                f.percent - f.fake_device_percent, f.fps);
+  }
   return ok ? 0 : 1;
 }
