@@ -1,5 +1,5 @@
 // MJPEG 640x480 to 8-bit grey (issue 6 target: <= 0.5 ms median), timed per frame on
-// UVC-style MJPEG (YCbCr 4:2:2, no Huffman tables) of the simulator's hard scene, with
+// UVC-style MJPEG (YCbCr 4:2:2, no Huffman tables) of the simulator's hard (and clean) scene, with
 // the decoder the processing thread uses. A full colour decode is shown for comparison.
 // Band decode (issue 15 target: <= 0.25 ms median at q95): only the rows the pointer
 // readout reads (capture::readout_rows: pointer rows and the tick rows it found in a
@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -20,15 +21,32 @@
 #include "codec/jpeg_band_decoder.hpp"
 #include "codec/turbojpeg_handle.hpp"
 #include "core/readout/pointer_readout.hpp"
+#include "sim/measurement_simulator.hpp"
 #include "sim/scene_params.hpp"
 
 namespace {
 
-// The rows the daemon's readout reads in the simulator's hard scene: its config as
+// `distinct` frames of the simulator's `scene` (bench::simulator_frames for "hard").
+std::vector<cv::Mat> scene_frames(const char* scene, int distinct) {
+  if (std::string_view(scene) == "hard") return gyrod::capture::bench::simulator_frames(distinct);
+  gyrod::sim::SimulationParams p;
+  gyrod::sim::apply_scene_preset(p.scene, scene);
+  p.timing.duration_s = 60.0;
+  gyrod::sim::MeasurementSimulator simulator(p);
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < distinct; ++i) {
+    cv::Mat image;
+    simulator.render(*simulator.frame(i * 7), image);
+    frames.push_back(image.clone());
+  }
+  return frames;
+}
+
+// The rows the daemon's readout reads in the simulator's `scene`: its config as
 // daemon/pipeline_settings.cpp maps the `sim` source, fed one full frame.
-gyrod::codec::RowBands readout_band(const cv::Mat& first_frame) {
+gyrod::codec::RowBands readout_band(const char* scene_name, const cv::Mat& first_frame) {
   gyrod::sim::SceneParams scene;
-  gyrod::sim::apply_scene_preset(scene, "hard");
+  gyrod::sim::apply_scene_preset(scene, scene_name);
   gyrod::core::readout::ReadoutConfig config;
   config.scale = {scene.scale.zero_px, scene.scale.px_per_incr, scene.scale.sign};
   config.pointer_rows = {scene.pointer_top_px, scene.pointer_bottom_px};
@@ -50,8 +68,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_capture_mjpeg_decode [frames >= 10, default 3000]\n");
     return 2;
   }
-  const auto images = bench::simulator_frames(16);
-  for (const int quality : {80, 95}) {
+  // The hard scene (ticks inside the pointer rows 150-239) as before, and the clean
+  // scene at q95 (ticks 135-214 above the pointer rows 240-329, as bench_daemon_live_cpu
+  // replays): the lower the band's last row, the more Huffman data before it.
+  struct Run {
+    const char* scene;
+    int quality;
+  };
+  for (const Run run : {Run{"hard", 80}, Run{"hard", 95}, Run{"clean", 95}}) {
+    const int quality = run.quality;
+    const auto images = scene_frames(run.scene, 16);
     MjpegEncoder encoder(quality, false);
     std::vector<std::vector<std::uint8_t>> jpegs;
     std::size_t bytes = 0;
@@ -72,7 +98,7 @@ int main(int argc, char** argv) {
     // does it) take turns frame by frame, so that both see the same load; beside them,
     // libjpeg's part of the band (no marking of the other rows) and its fixed cost per
     // frame (header, tables, set-up: row 0 only).
-    const gyrod::codec::RowBands band = readout_band(out);
+    const gyrod::codec::RowBands band = readout_band(run.scene, out);
     gyrod::codec::RowBands first_row;
     first_row.add(0, 1);
     gyrod::codec::JpegBandDecoder libjpeg;
@@ -153,9 +179,9 @@ int main(int argc, char** argv) {
     const double median = bench::quantile(grey_ms, 0.5);
     const double p99 = bench::quantile(grey_ms, 0.99);
     std::printf(
-        "MJPEG 640x480 q%d (%.0f kB/frame) -> grey: median %.3f ms, p99 %.3f ms over %d frames  "
+        "MJPEG 640x480 q%d, %s scene (%.0f kB/frame) -> grey: median %.3f ms, p99 %.3f ms over %d frames  "
         "target <= 0.5 ms median   (full colour decode: median %.3f ms)\n",
-        quality, static_cast<double>(bytes) / jpegs.size() / 1024.0, median, p99, count,
+        quality, run.scene, static_cast<double>(bytes) / jpegs.size() / 1024.0, median, p99, count,
         bench::quantile(colour_ms, 0.5));
     std::printf(
         "    with TJFLAG_FASTDCT -> grey: median %.3f ms, p99 %.3f ms; differs from the accurate IDCT by "
