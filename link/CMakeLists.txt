@@ -18,6 +18,8 @@ add_library(gyrod_link STATIC
   # readings at one setting
   setting_average.cpp
   simulated_station.cpp
+  # automatic tracking: the control loop (pure; issue 17's moonshot)
+  tracking_controller.cpp
 )
 gyrod_target_defaults(gyrod_link)
 target_link_libraries(gyrod_link
