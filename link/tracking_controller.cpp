@@ -131,7 +131,10 @@ double TrackingController::limited(double wanted, double now_s) const {
   const double v_max = config_.limits.max_velocity_rad_s;
   const double dv_max = config_.limits.max_acceleration_rad_s2 * std::max(0.0, now_s - last_command_s_);
   const double v = std::clamp(wanted, -v_max, v_max);
-  return std::clamp(v, last_velocity_rad_s_ - dv_max, last_velocity_rad_s_ + dv_max);
+  const double out = std::clamp(v, last_velocity_rad_s_ - dv_max, last_velocity_rad_s_ + dv_max);
+  // Within rounding of the wanted velocity (a stop from exactly full speed): the wanted one,
+  // so that a stop commands an exact zero.
+  return std::abs(out - v) <= 1e-9 * v_max ? v : out;
 }
 
 TrackingCommand TrackingController::command(double now_s) {

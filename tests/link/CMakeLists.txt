@@ -2,7 +2,8 @@
 # injected kernel errors, the client against the simulated total station on a pty.
 gyrod_add_gtest(link_geocom_codec_test
   SOURCES geocom_codec_test.cpp
-  LIBS gyrod_link)
+          tracking_controller_test.cpp  # pure: the controller and the closed loop in simulation
+  LIBS gyrod_link gyrod_sim)
 
 gyrod_add_gtest(link_serial_port_test
   SOURCES serial_port_test.cpp
