@@ -13,5 +13,5 @@ gyrod_add_gtest(link_serial_port_test
 
 gyrod_add_gtest(link_geocom_client_test
   SOURCES geocom_client_test.cpp
-  LIBS gyrod_link
+  LIBS gyrod_link gyrod_sim
   LABELS threads)

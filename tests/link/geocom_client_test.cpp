@@ -18,6 +18,8 @@
 #include "link/kernel_serial_io.hpp"
 #include "link/simulated_station.hpp"
 #include "link/total_station.hpp"
+#include "link/tracking_controller.hpp"
+#include "sim/physical_gyro.hpp"
 #include "tests/link/pty_peer.hpp"
 
 namespace gyrod::link {
@@ -359,6 +361,56 @@ TEST(GeocomClient, TheDriveOfAMotorisedInstrument) {
   const AngleResult r = tps.read_angles();
   ASSERT_TRUE(r.reading);
   EXPECT_GT(r.reading->hz_gon, 100.0 + 0.05 * 0.1 / core::north::kRadPerGon);  // it turned
+}
+
+TEST(GeocomClient, AutomaticTrackingThroughTheSimulatedInstrument) {
+  // The tracking controller's commands go out as MOT_SetVelocity through the real client
+  // and pty to the simulated instrument, whose drive the physical gyro (sim/) follows in
+  // real time: the pointer, 1 incr off zero at the start, is brought to zero and kept
+  // there; a stop request brings the drive to rest (MOT_SetVelocity 0, MOT_StopController).
+  TempDir dir;
+  sim::PhysicalGyroParams params;
+  const double c_gon = params.instrument.c_gon_per_incr;
+  const double start_gon = params.instrument.north_gon + 0.4;
+  const auto t0 = Clock::now();
+  DrivenAlidade alidade(start_gon, t0);
+  sim::PhysicalGyro gyro(params, sim::InitialSwing{6.0, 1.0, 0.0, 0.0}, start_gon);
+  SimulatedStation station(quick_station(dir.path()), alidade);
+  KernelSerialIo kernel;
+  GeocomClient client(kernel, quick_link(station.path()));
+  TotalStation tps(client);
+  ASSERT_EQ(tps.identify().motorised, true);
+  ASSERT_TRUE(tps.start_velocity_mode().ok());
+  TrackingControllerConfig config;
+  config.c_gon_per_incr = c_gon;
+  config.command_latency_s = 0.003;  // the quick station's half round trip
+  TrackingController controller(config);
+  controller.start(0.0);
+  const auto seconds = [&](Clock::time_point at) { return std::chrono::duration<double>(at - t0).count(); };
+  // Start 1 incr off: the alidade turned from the gyro's direction.
+  double worst_late = 0.0;
+  double initial = 0.0;
+  int commands = 0;
+  while (seconds(Clock::now()) < 5.0) {
+    const auto now = Clock::now();
+    gyro.advance_to(seconds(now), alidade.hz_gon(now));
+    if (commands == 0) initial = gyro.pointer_incr();
+    controller.on_frame(seconds(now), gyro.pointer_incr());
+    if (seconds(now) > 3.0) worst_late = std::max(worst_late, std::abs(gyro.pointer_incr()));
+    ASSERT_TRUE(tps.set_hz_velocity(controller.command(seconds(Clock::now())).velocity_rad_s).ok());
+    ++commands;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_GT(std::abs(initial), 0.5);  // the swing started well off zero
+  EXPECT_LT(worst_late, 0.05);
+  EXPECT_GT(commands, 50);
+  controller.stop(StopReason::stop_requested, seconds(Clock::now()));
+  const auto stop_at = Clock::now();
+  ASSERT_TRUE(tps.set_hz_velocity(controller.command(seconds(stop_at)).velocity_rad_s).ok());
+  ASSERT_TRUE(tps.stop_drive().ok());
+  EXPECT_TRUE(controller.at_rest());
+  EXPECT_EQ(alidade.velocity_rad_s(Clock::now() + 10ms), 0.0);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - stop_at).count(), 0.5);
 }
 
 }  // namespace
