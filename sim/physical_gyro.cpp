@@ -14,7 +14,7 @@ namespace gyrod::sim {
 
 namespace {
 
-constexpr double kEarthRotationRadS = 7.2921159e-5;  // NOTES.md
+constexpr double kEarthRateRadS = 7.2921159e-5;  // NOTES.md
 
 double difference_rad(double a_gon, double b_gon) {
   return core::north::normalize_difference_gon(a_gon - b_gon) * core::north::kRadPerGon;
@@ -44,9 +44,9 @@ GyroCoefficients coefficients_of(const PhysicalGyroParams& params) {
   k.c4t = in.c4t_per_s2;
   if (params.spinning) {
     k.c4k = in.c4_per_s2 - in.c4t_per_s2;                 // (20): L_K w_E cos(lat) / J_Z
-    k.c3 = k.c4k / (kEarthRotationRadS * std::cos(lat));  // (30)
+    k.c3 = k.c4k / (kEarthRateRadS * std::cos(lat));  // (30)
     k.c1 = in.c1c3_per_s2 / k.c3;
-    k.tilt_forcing_per_s2 = k.c1 * kEarthRotationRadS * std::sin(lat);
+    k.tilt_forcing_per_s2 = k.c1 * kEarthRateRadS * std::sin(lat);
   }
   return k;
 }
