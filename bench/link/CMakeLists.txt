@@ -5,6 +5,6 @@ target_link_libraries(bench_link_faults PRIVATE gyrod_link)
 
 # Automatic tracking in closed loop (issue 17's moonshot): the physical gyro, the
 # tracking controller, a GeoCOM latency model and the motorised alidade.
-add_executable(bench_auto_tracking auto_tracking_bench.cpp)
+add_executable(bench_auto_tracking bench_auto_tracking.cpp)
 gyrod_target_defaults(bench_auto_tracking)
 target_link_libraries(bench_auto_tracking PRIVATE gyrod_link gyrod_sim)

@@ -15,7 +15,10 @@
 // (pointer lost, link failed, stop requested, gyrod stopping, in turn) and the time
 // until the drive stands is measured.
 //
-//   bench_auto_tracking [--runs N] [--holdout] [--duration S] [--verbose]
+//   bench_auto_tracking [--runs N] [--holdout] [--duration S] [--window S] [--gain G] [--ideal] [--verbose]
+//
+// --window and --gain override the controller's defaults (for tuning on the development
+// set); --ideal is a diagnosis: the alidade set to the gyro's direction every step, no loop.
 //
 // The development set (seeds 1..N, the default instrument) is what the controller's
 // defaults were chosen on; --holdout runs seeds 100001.. on another instrument, latitude,
@@ -389,9 +392,9 @@ int main(int argc, char** argv) {
     } else if (a == "--verbose") {
       o.verbose = true;
     } else {
-      std::fprintf(
-          stderr,
-          "usage: bench_auto_tracking [--runs N] [--holdout] [--duration S] [--window S] [--gain G] [--verbose]\n");
+      std::fprintf(stderr,
+                   "usage: bench_auto_tracking [--runs N] [--holdout] [--duration S] [--window S] [--gain G] [--ideal] "
+                   "[--verbose]\n");
       return 2;
     }
   }
