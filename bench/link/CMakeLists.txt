@@ -7,4 +7,4 @@ target_link_libraries(bench_link_faults PRIVATE gyrod_link)
 # tracking controller, a GeoCOM latency model and the motorised alidade.
 add_executable(bench_auto_tracking bench_auto_tracking.cpp)
 gyrod_target_defaults(bench_auto_tracking)
-target_link_libraries(bench_auto_tracking PRIVATE gyrod_link gyrod_sim)
+target_link_libraries(bench_auto_tracking PRIVATE gyrod_link gyrod_sim gyrod_bench_readout)

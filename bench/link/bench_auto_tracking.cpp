@@ -15,8 +15,11 @@
 // (pointer lost, link failed, stop requested, gyrod stopping, in turn) and the time
 // until the drive stands is measured.
 //
-//   bench_auto_tracking [--runs N] [--holdout] [--duration S] [--window S] [--gain G] [--ideal] [--verbose]
+//   bench_auto_tracking [--runs N] [--holdout] [--duration S] [--window S] [--gain G] [--ideal] [--render N]
+//   [--verbose]
 //
+// --render N: the first N runs of each set render every frame (sim/, the clean scene) and
+// read it with gyrod's readout (core/readout) instead of the noise model (~20 s a run).
 // --window and --gain override the controller's defaults (for tuning on the development
 // set); --ideal is a diagnosis: the alidade set to the gyro's direction every step, no loop.
 //
@@ -37,10 +40,13 @@
 #include <string>
 #include <vector>
 
+#include "bench/readout/sim_scene_truth.hpp"
 #include "core/fit/readings_fit.hpp"
 #include "core/north/angle_gon.hpp"
+#include "core/readout/pointer_readout.hpp"
 #include "link/alidade.hpp"
 #include "link/tracking_controller.hpp"
+#include "sim/display_renderer.hpp"
 #include "sim/physical_gyro.hpp"
 
 namespace {
@@ -49,6 +55,7 @@ using namespace gyrod;
 
 struct Options {
   int runs = 100;
+  int render = 0;  // the first N runs of each set: frames rendered (sim/) and read by gyrod's readout
   bool holdout = false;
   double duration_s = 1000.0;
   bool verbose = false;
@@ -115,9 +122,10 @@ struct RunResult {
   link::StopReason reason = link::StopReason::none;
   double stop_latency_s = -1.0;  // condition -> drive at rest
   std::size_t readings = 0;
+  long readout_failures = 0;  // rendered frames the readout gave no position for
 };
 
-RunResult run(const Scenario& sc, int index, double duration_s) {
+RunResult run(const Scenario& sc, int index, double duration_s, bool render) {
   std::mt19937_64 rng(sc.seed0 + static_cast<std::uint64_t>(index));
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -133,6 +141,15 @@ RunResult run(const Scenario& sc, int index, double duration_s) {
                                 2.0 * std::numbers::pi * uni(rng)};
   const double alidade0 = core::north::normalize_direction_gon(in.north_gon + (uni(rng) - 0.5) * 1.0);
   sim::PhysicalGyro gyro(sc.gyro, swing, alidade0);
+  sim::SceneParams scene;
+  scene.scale.sign = in.scale_sign;
+  std::optional<sim::DisplayRenderer> renderer;
+  std::optional<core::readout::PointerReadout> readout;
+  cv::Mat image;
+  if (render) {
+    renderer.emplace(scene);
+    readout.emplace(bench::readout_config_for(scene));
+  }
   link::DrivenAlidade alidade(alidade0, at(0.0), sc.drive_acceleration_rad_s2);
   link::TrackingController controller(sc.controller);
   controller.start(0.0);
@@ -187,9 +204,22 @@ RunResult run(const Scenario& sc, int index, double duration_s) {
     if (t >= next_expose) {
       const double u = gyro.pointer_incr();
       const bool lost = stop_signalled && out.reason == link::StopReason::pointer_lost;
-      const double measured = u + sc.camera_noise_incr * normal(rng);
-      frames.push_back({t + sc.camera_delay_s, t, lost ? std::nullopt : std::optional<double>(measured)});
-      if (!lost) seen.emplace_back(t, measured);
+      std::optional<double> measured = u + sc.camera_noise_incr * normal(rng);
+      if (render) {
+        // The clean scene (docs/simulator.md) with the pointer where the gyro puts it,
+        // read by gyrod's own readout (core/readout): what the daemon would see.
+        sim::FrameExposure exposure;
+        exposure.pointer_x_px[0] = scene.scale.zero_px + scene.scale.sign * scene.scale.px_per_incr * u;
+        exposure.noise_seed = (static_cast<std::uint64_t>(index) << 32) + static_cast<std::uint64_t>(frame_index);
+        renderer->render(exposure, image);
+        const core::readout::PointerReading reading = readout->process(image);
+        measured = reading.status == core::readout::ReadoutStatus::ok ? std::optional<double>(reading.position_incr)
+                                                                      : std::nullopt;
+        if (!measured) ++out.readout_failures;
+      }
+      if (lost) measured.reset();
+      frames.push_back({t + sc.camera_delay_s, t, measured});
+      if (measured) seen.emplace_back(t, *measured);
       if (t >= 60.0 && t < t_stop) {
         sum1 += u;
         sum2 += u * u;
@@ -288,7 +318,12 @@ void report(const char* name, const Scenario& sc, const Options& o) {
   std::map<link::StopReason, std::vector<double>> stops;
   int determined = 0, within = 0, stop_missing = 0;
   for (int i = 0; i < o.runs; ++i) {
-    const RunResult r = run(sc, i, o.duration_s);
+    const RunResult r = run(sc, i, o.duration_s, i < o.render);
+    if (i < o.render) {
+      std::printf("  rendered run %d: rms %.4f incr (1 s means %.4f), readout failures %ld, w1K z %+.2f\n", i,
+                  r.rms_incr, r.rms_slow_incr, r.readout_failures,
+                  r.fit.w1k_rad_s ? (r.fit.w1k_rad_s->value - r.w1k_truth) / r.fit.w1k_rad_s->sigma : NAN);
+    }
     rms.push_back(r.rms_incr);
     rms_slow.push_back(r.rms_slow_incr);
     max_v = std::max(max_v, r.max_command_velocity);
@@ -389,6 +424,8 @@ int main(int argc, char** argv) {
       o.gain_per_s = std::atof(argv[++i]);
     } else if (a == "--ideal") {
       g_ideal = true;
+    } else if (a == "--render" && i + 1 < argc) {
+      o.render = std::atoi(argv[++i]);
     } else if (a == "--verbose") {
       o.verbose = true;
     } else {
