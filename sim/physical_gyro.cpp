@@ -43,7 +43,7 @@ GyroCoefficients coefficients_of(const PhysicalGyroParams& params) {
   k.c2 = in.c2_per_s2;
   k.c4t = in.c4t_per_s2;
   if (params.spinning) {
-    k.c4k = in.c4_per_s2 - in.c4t_per_s2;                 // (20): L_K w_E cos(lat) / J_Z
+    k.c4k = in.c4_per_s2 - in.c4t_per_s2;             // (20): L_K w_E cos(lat) / J_Z
     k.c3 = k.c4k / (kEarthRateRadS * std::cos(lat));  // (30)
     k.c1 = in.c1c3_per_s2 / k.c3;
     k.tilt_forcing_per_s2 = k.c1 * kEarthRateRadS * std::sin(lat);
