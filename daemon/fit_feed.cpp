@@ -15,7 +15,10 @@ constexpr std::int64_t kSystematicCadence = 25;
 
 void FitFeed::reset(core::fit::IncrementalFitter& fitter) {
   samples_ = 0;
+  scale_generation_ = -1;
+  field_set_ = false;
   fitter.set_systematic_sigma_incr(0.0);
+  fitter.set_systematic_field({});
 }
 
 bool FitFeed::add(const core::readout::PointerReadout& readout, const core::readout::PointerReading& reading,
@@ -33,6 +36,16 @@ void FitFeed::update_systematic_sigma(const core::readout::PointerReadout& reado
   // Taken at the running mean: the map is smooth over one swing, and its error there is
   // what the swing's mean inherits. Ticks mode only (a linear scale says 0: exact by
   // definition, its error is the calibration's); NaN (scale not ready): the last stays.
+  if (readout.scale_generation() != scale_generation_) {
+    // A new map (the first, the refined one, or one learnt again after the camera moved):
+    // its modes replace the old ones (once per map: a few hundred inversions of it).
+    const core::fit::SystematicField field = readout.scale_error_field();
+    scale_generation_ = readout.scale_generation();
+    field_set_ = !field.empty();
+    fitter.set_systematic_field(field);
+    if (field_set_) fitter.set_systematic_sigma_incr(0.0);  // the field holds the map's sigma at the mean too
+  }
+  if (field_set_) return;
   if (samples_++ % kSystematicCadence != 0) return;
   const auto& mean = fitter.estimate().mean_incr;
   if (!mean) {

@@ -2,8 +2,13 @@
 // How a frame's reading goes into the oscillation fit, in one place: MeasurementPipeline
 // and the trust bench (bench/trust) feed the fitter through it, so the bench measures
 // gyrod's own chain. The reading goes in with the readout's sigma (the fit's checks
-// compare the residuals with it), and the scale map's sigma at the running mean becomes
-// sigma_b's systematic part: no number of frames averages the scale's error away.
+// compare the residuals with it), and the scale map's uncertainty becomes sigma_b's
+// systematic part: no number of frames averages the scale's error away. The map's error
+// is a pattern over the swing, not one number at the mean (an eyepiece's distortion
+// bends it): the fitter takes its modes (PointerReadout::scale_error_field) through its
+// own normal equations, so that its curvature over the swing enters with the fit's
+// leverage (large while less than a period is seen). The map's sigma at the running mean
+// is the fallback while there is no field.
 
 #include <cstdint>
 
@@ -25,6 +30,8 @@ class FitFeed {
   void update_systematic_sigma(const core::readout::PointerReadout& readout, core::fit::IncrementalFitter& fitter);
 
   std::int64_t samples_ = 0;
+  int scale_generation_ = -1;  ///< the map whose field the fitter has (-1: none yet)
+  bool field_set_ = false;
 };
 
 }  // namespace gyrod::daemon

@@ -23,6 +23,7 @@
 //   bench_trust_scenes [--seeds 50] [--scenes clean,step,...] [--signals gyro,tape-zero]
 //                      [--duration-scale 1] [--threads 2] [--holdout] [--list]
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -45,6 +46,7 @@
 #include "core/fit/incremental_fitter.hpp"
 #include "core/readout/pointer_readout.hpp"
 #include "core/readout/scale_calibration.hpp"
+#include "core/readout/tick_geometry.hpp"
 #include "daemon/fit_feed.hpp"
 #include "daemon/pipeline_settings.hpp"
 #include "sim/measurement_simulator.hpp"
@@ -64,6 +66,7 @@ constexpr double kZTol = 3.0;           // ... and |z| <= 3
 constexpr double kConvergedZ = 5.0;     // no frame `converged` with |z| > 5
 constexpr double kBandIncr = 1e-3;      // time until the running mean stays within +-1e-3
 constexpr int kRunsPerInstrument = 10;  // shadowed pointer: seeds sharing one instrument's shape
+bool g_diag = false;                    // --diag: per-run error decomposition on stderr
 
 // ---- gyrod's chain ----------------------------------------------------------------------
 
@@ -258,6 +261,25 @@ struct ChainResult {
   std::vector<float> readout_us;  // per frame: PointerReadout::process
   bool calibrated = true;         // calibrate_scale found the scale (else the truth was used)
   std::string final_state;
+  // --diag: where the final mean's error comes from (frames with a position, incr):
+  // the fitted map against the true one at the pointer's read column, and the
+  // pointer's read column against its true one, through the true map.
+  double map_error_sum_incr = 0.0;
+  double pointer_error_sum_incr = 0.0;
+  std::int64_t diag_frames = 0;
+  double final_sigma_stat_incr = NAN;
+  double final_sigma_sys_incr = NAN;
+  double map_error_at_mean_incr = NAN;  // fitted map minus true map at the true mean
+  std::string diag_text;                // the tick map's own figures
+  double worst_z = 0.0;                 // the converged frame with the largest |z| ...
+  double worst_t_s = NAN;               // ... when, and its sigma's parts
+  double worst_error_incr = NAN;
+  double worst_stat_incr = NAN;
+  double worst_sys_incr = NAN;
+  double first_over_t_s = NAN;          // the first converged frame with |z| > 5
+  std::array<double, 14> map_bin_sum{};  // map and pointer error by u - b in 1-incr bins from -7
+  std::array<double, 14> ptr_bin_sum{};
+  std::array<int, 14> bin_n{};
 };
 
 struct RunResult {
@@ -291,8 +313,35 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
   Chain surveyor = make_chain(surveyed, scene, kind_of(signal), params.timing.fps);
   Chain truth = make_chain(true_scale, scene, kind_of(signal), params.timing.fps);
 
+  // The scene's true display-to-image map in gyrod's parametrisation (j = sign * u).
+  gyrod::core::readout::GeometryVector true_params = gyrod::core::readout::GeometryVector::Zero();
+  true_params[0] = scene.scale.zero_px;
+  true_params[1] = scene.scale.px_per_incr;
+  true_params[3] = 0.5 * scene.width_px + scene.distortion.centre_dx_px;
+  true_params[4] = 0.5 * scene.height_px + scene.distortion.centre_dy_px;
+  true_params[5] = scene.distortion.k1;
+  true_params[6] = scene.distortion.k2;
+  const gyrod::core::readout::TickGeometry true_map(true_params, 0.0,
+                                                    0.5 * std::hypot(scene.width_px, scene.height_px));
+  const gyrod::core::readout::PixelRange pointer_rows{scene.pointer_top_px, scene.pointer_bottom_px};
+  const double sign = scene.scale.sign;
+  double last_shift_px = 0.0;
   auto observe = [&](Chain& chain, ChainResult& out, const gyrod::sim::SimulatedFrame& frame, double readout_us) {
     ++out.frames;
+    if (g_diag && chain.reading.ok() && std::isfinite(chain.reading.position_incr)) {
+      const double x = chain.reading.position_px;
+      const double u_true_map = sign * true_map.label_at(x, pointer_rows, frame.display_shift_px);
+      last_shift_px = frame.display_shift_px;
+      out.map_error_sum_incr += chain.reading.position_incr - u_true_map;
+      out.pointer_error_sum_incr += u_true_map - frame.true_position_incr;
+      ++out.diag_frames;
+      const int bin = static_cast<int>(std::floor(frame.true_position_incr - truth_b + 7.0));
+      if (bin >= 0 && bin < 14) {
+        out.map_bin_sum[static_cast<std::size_t>(bin)] += chain.reading.position_incr - u_true_map;
+        out.ptr_bin_sum[static_cast<std::size_t>(bin)] += u_true_map - frame.true_position_incr;
+        ++out.bin_n[static_cast<std::size_t>(bin)];
+      }
+    }
     out.readout_us.push_back(static_cast<float>(readout_us));
     if (chain.reading.ok()) {
       const double e = chain.reading.position_px - frame.true_pointer_x_px;
@@ -307,6 +356,15 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
       out.settled_s = frame.t_s;
     if (est.state == FitState::converged && m) {
       if (std::isnan(out.first_converged_s)) out.first_converged_s = frame.t_s;
+      const double z = (m->value - truth_b) / m->sigma;
+      if (g_diag && std::abs(z) > std::abs(out.worst_z)) {
+        out.worst_z = z;
+        out.worst_t_s = frame.t_s;
+        out.worst_error_incr = m->value - truth_b;
+        out.worst_stat_incr = est.mean_sigma_stat_incr.value_or(NAN);
+        out.worst_sys_incr = est.mean_sigma_sys_incr.value_or(NAN);
+      }
+      if (std::abs(z) > kConvergedZ && std::isnan(out.first_over_t_s)) out.first_over_t_s = frame.t_s;
       if (keep_converged) {
         out.converged_error_incr.push_back(static_cast<float>(m->value - truth_b));
         out.converged_sigma_incr.push_back(static_cast<float>(m->sigma));
@@ -343,6 +401,20 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
       out.final_mean = true;
       out.final_error_incr = summary.mean_incr->value - truth_b;
       out.final_sigma_incr = summary.mean_incr->sigma;
+      out.final_sigma_stat_incr = summary.mean_sigma_stat_incr.value_or(NAN);
+      out.final_sigma_sys_incr = summary.mean_sigma_sys_incr.value_or(NAN);
+    }
+    if (g_diag) {
+      const auto& ts = pair->readout.tick_scale();
+      const auto& gf = ts.geometry_fit();
+      const double x = true_map.band_column(sign * truth_b, pointer_rows, last_shift_px);
+      out.map_error_at_mean_incr = sign * ts.label_at(x) - truth_b;
+      char text[256];
+      std::snprintf(text, sizeof text, "map %s ticks %d used %d rej %d rms mean %.4f tilt %.4f px scatter %.2f/%.2f",
+                    std::string(gyrod::core::readout::name(gf.model)).c_str(), ts.reference_ticks(),
+                    gf.observations_used, gf.observations_rejected, gf.mean_residual_rms_px, gf.tilt_residual_rms_px,
+                    gf.mean_scatter_ratio, gf.tilt_scatter_ratio);
+      out.diag_text = text;
     }
   }
   return r;
@@ -516,6 +588,7 @@ void usage() {
       "  --scenes LIST       scenes to run (default all; --list shows them)\n"
       "  --duration-scale F  shorten the runs for development (default 1: 900 s gyro, 300 s tape zero)\n"
       "  --holdout           the hold-out set (other seeds and display geometry): report it separately\n"
+      "  --diag              per run on stderr: the final mean's error split into the map's and the pointer's\n"
       "examples:\n"
       "  bench_trust_scenes                                     # the full table (hours on 2 cores)\n"
       "  bench_trust_scenes --seeds 4 --scenes step,drift --duration-scale 0.3\n"
@@ -558,6 +631,8 @@ Options parse(int argc, char** argv) {
       }
     } else if (k == "--threads") {
       o.threads = std::max(1, std::atoi(value().c_str()));
+    } else if (k == "--diag") {
+      g_diag = true;
     } else if (k == "--holdout") {
       o.holdout = true;
     } else if (k == "--list") {
@@ -631,6 +706,36 @@ int main(int argc, char** argv) {
         try {
           const SimulationParams params = draw_scene(scene, signal, i, o.holdout, o.duration_scale);
           results[static_cast<std::size_t>(i)] = run_one(params, signal, per_instrument);
+          if (g_diag) {
+            for (const ChainResult* c : {&results[static_cast<std::size_t>(i)].surveyor,
+                                         &results[static_cast<std::size_t>(i)].truth}) {
+              const double n = std::max<double>(1.0, static_cast<double>(c->diag_frames));
+              std::fprintf(stderr,
+                           "diag %s %s seed %d %s: err %+.2e sigma %.2e (stat %.2e sys %.2e) z %+.1f | "
+                           "map err avg %+.2e at mean %+.2e (z_sys %+.1f) pointer err avg %+.2e | %s | k1 %+.3f "
+                           "c (%+.0f,%+.0f) | %s conv>5 %zu first at %.0f s; worst z %+.1f at %.0f s: err %+.2e stat %.2e "
+                           "sys %.2e\n",
+                           scene.c_str(), name(signal), i, c == &results[static_cast<std::size_t>(i)].surveyor
+                                                                ? "surveyor"
+                                                                : "truth",
+                           c->final_error_incr, c->final_sigma_incr, c->final_sigma_stat_incr,
+                           c->final_sigma_sys_incr, c->final_error_incr / c->final_sigma_incr,
+                           c->map_error_sum_incr / n, c->map_error_at_mean_incr,
+                           c->map_error_at_mean_incr / c->final_sigma_sys_incr, c->pointer_error_sum_incr / n,
+                           c->diag_text.c_str(), params.scene.distortion.k1, params.scene.distortion.centre_dx_px,
+                           params.scene.distortion.centre_dy_px, c->final_state.c_str(),
+                           c->converged_error_incr.size(), c->first_over_t_s, c->worst_z, c->worst_t_s,
+                           c->worst_error_incr, c->worst_stat_incr, c->worst_sys_incr);
+            const ChainResult& tc = results[static_cast<std::size_t>(i)].truth;
+            std::fprintf(stderr, "diag  bins u-b from -7: map err 1e-4 incr:");
+            for (std::size_t b = 0; b < 14; ++b)
+              std::fprintf(stderr, " %+.1f", tc.bin_n[b] > 0 ? 1e4 * tc.map_bin_sum[b] / tc.bin_n[b] : NAN);
+            std::fprintf(stderr, "\ndiag  pointer err 1e-4 incr:");
+            for (std::size_t b = 0; b < 14; ++b)
+              std::fprintf(stderr, " %+.1f", tc.bin_n[b] > 0 ? 1e4 * tc.ptr_bin_sum[b] / tc.bin_n[b] : NAN);
+            std::fprintf(stderr, "\n");
+            }
+          }
         } catch (const std::exception& e) {
           ++failures;
           std::fprintf(stderr, "bench_trust_scenes: %s %s seed %d: %s\n", scene.c_str(), name(signal), i, e.what());

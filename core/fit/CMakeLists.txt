@@ -16,6 +16,7 @@ target_sources(gyrod_core PRIVATE
   rejection_runs.cpp
   batch_fit.cpp
   time_to_target.cpp
+  systematic_field.cpp
   incremental_fitter.cpp
   synthetic_series.cpp
   cramer_rao.cpp

@@ -66,6 +66,11 @@ void IncrementalFitter::set_systematic_sigma_incr(double sigma_incr) {
   systematic_sigma_incr_ = sigma_incr;
 }
 
+void IncrementalFitter::set_systematic_field(const SystematicField& field) {
+  field_ = field;
+  if (field_.empty()) field_sigma_incr_ = 0.0;
+}
+
 SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr, double sigma_incr) {
   estimate_.event.reset();
   if (!std::isfinite(t_s) || !std::isfinite(position_incr)) {
@@ -182,6 +187,14 @@ void IncrementalFitter::add_to_pass(Pass& pass, std::int64_t i, bool with_compar
   }
   if (!v.rejected || !pass.scale_from_kept) pass.scale.add(std::abs(r));
   if (with_compare) pass.compare_cost += pass.compare(r).loss;
+  if (pass.field_modes > 0 && !v.rejected) {
+    std::array<double, SystematicField::kMaxModes> e{};
+    field_.values(store_.u(i), e);
+    for (int m = 0; m < pass.field_modes; ++m) {
+      const double we = v.weight * e[static_cast<std::size_t>(m)];
+      for (int k = 0; k < pass.model.size(); ++k) pass.field_sum(k, m) += we * row[static_cast<std::size_t>(k)];
+    }
+  }
   if (pass.with_bias && !v.rejected) {
     const double d = pass.model.curvature_trace(pass.bias_covariance, row.data(), t);
     for (int k = 0; k < pass.model.size(); ++k) pass.bias_sum[k] += v.weight * d * row[static_cast<std::size_t>(k)];
@@ -225,6 +238,8 @@ void IncrementalFitter::start_pass(Pass& pass, const FitModel& model, const Para
     }
   }
   pass.bias_sum.setZero(model.size());
+  pass.field_modes = field_.modes();
+  pass.field_sum.setZero();
 }
 
 void IncrementalFitter::run_background(std::int64_t budget) {
@@ -363,6 +378,18 @@ bool IncrementalFitter::solve_active() {
   x_est_ = act.x0 + step_;
   solved_ = true;
   step_chi2_ = step_.dot(information * step_);
+  // Each mode of the systematic field through the same normal equations: the shift of b
+  // that the pattern e_m(u) in every reading would cause (systematic_field.hpp).
+  field_sigma_incr_ = 0.0;
+  if (act.field_modes > 0 && act.field_modes == field_.modes()) {
+    const int ib = act.model.index(Param::mean);
+    double sum = 0.0;
+    for (int m = 0; m < act.field_modes; ++m) {
+      const double db = covariance_.row(ib).transpose().dot(act.field_sum.col(m).head(p)) / s2;
+      sum += db * db;
+    }
+    if (std::isfinite(sum)) field_sigma_incr_ = std::sqrt(sum);
+  }
   if (act.with_bias) {
     bias_ = ParamVector(-0.5 / s2 * (covariance_ * act.bias_sum));
   } else {
@@ -596,7 +623,7 @@ void IncrementalFitter::update_report() {
   f.bias = bias_;
   update_checks();
   f.sigma_inflation = have_residual_check_ ? std::sqrt(residual_check_.variance_inflation) : 1.0;
-  f.systematic_sigma_incr = systematic_sigma_incr_;
+  f.systematic_sigma_incr = total_systematic_incr();
   static const DeterminationLimits entering;
   static const DeterminationLimits staying = entering.relaxed(1.5);
   report(f, config_, estimate_, determined_once_ ? staying : entering);
@@ -610,12 +637,13 @@ void IncrementalFitter::update_report() {
   // The target of the statistical sigma (white, as the prediction projects it) that
   // makes the total reach the target; none if the systematic part alone exceeds it.
   const double target = config_.target_mean_sigma_incr;
-  if (!(systematic_sigma_incr_ < target)) {
+  const double systematic = total_systematic_incr();
+  if (!(systematic < target)) {
     predicted_time_s_.reset();
     return;
   }
   const double white_target =
-      std::sqrt(target * target - systematic_sigma_incr_ * systematic_sigma_incr_) / std::max(1.0, f.sigma_inflation);
+      std::sqrt(target * target - systematic * systematic) / std::max(1.0, f.sigma_inflation);
   const std::int64_t n = store_.size();
   if (!predicted_time_s_ || n >= next_prediction_) {
     next_prediction_ = n + kPredictEvery;

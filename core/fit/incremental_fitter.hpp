@@ -22,6 +22,7 @@
 // states are events (FitEstimate::event).
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -39,6 +40,7 @@
 #include "core/fit/robust_loss.hpp"
 #include "core/fit/sample_store.hpp"
 #include "core/fit/start_values.hpp"
+#include "core/fit/systematic_field.hpp"
 #include "core/oscillation_model.hpp"
 
 namespace gyrod::core::fit {
@@ -65,6 +67,14 @@ class IncrementalFitter {
   /// uncertainty at the mean, ...), in incr, from the next estimate on. Throws
   /// InputError unless finite and >= 0.
   void set_systematic_sigma_incr(double sigma_incr);
+
+  /// The readings' systematic error as a field over u (the scale map's modes,
+  /// systematic_field.hpp): from the next pass on, each mode goes through the fit's normal
+  /// equations and sigma_b's systematic part is the hypot of set_systematic_sigma_incr's
+  /// term and the field's. An empty field removes it. Copies; allocates nothing.
+  void set_systematic_field(const SystematicField& field);
+  /// The field's part of sigma_b at the last estimate (0 without a field).
+  [[nodiscard]] double field_sigma_incr() const { return field_sigma_incr_; }
 
   /// The running estimate after the last sample.
   [[nodiscard]] const FitEstimate& estimate() const { return estimate_; }
@@ -108,6 +118,9 @@ class IncrementalFitter {
     ParamMatrix bias_covariance;
     ParamVector bias_sum;
     ResidualStatistics residuals;  ///< chi-square and block means at x0 (the checks)
+    // The systematic field's modes through this pass: sum w J e_m(u) per mode m.
+    int field_modes = 0;
+    Eigen::Matrix<double, kMaxParams, SystematicField::kMaxModes> field_sum;
   };
 
   void add_to_pass(Pass& pass, std::int64_t i, bool with_compare);
@@ -186,6 +199,9 @@ class IncrementalFitter {
   RejectionRuns rejections_;
   bool suspect_announced_ = false;  ///< a "suspect" event went out (not for a rejected run alone)
   double systematic_sigma_incr_ = 0.0;
+  SystematicField field_;
+  double field_sigma_incr_ = 0.0;
+  [[nodiscard]] double total_systematic_incr() const { return std::hypot(systematic_sigma_incr_, field_sigma_incr_); }
   std::optional<KindHint> kind_hint_;
   int bins_at_last_kind_check_ = 0;
   double bin_s_at_last_kind_check_ = 0.0;

@@ -57,6 +57,33 @@ double PointerReadout::scale_sigma_incr(double position_incr) const {
   return tick_scale_.map_sigma_incr(config_.scale.sign * position_incr);
 }
 
+fit::SystematicField PointerReadout::scale_error_field() const {
+  if (!ticks_convert() || !tick_scale_.ready()) return {};
+  const double j_lo = tick_scale_.first_label();
+  const double j_hi = tick_scale_.last_label();
+  if (!(j_hi > j_lo)) return {};
+  const int nodes = std::clamp(static_cast<int>(j_hi - j_lo) + 1, 2, fit::SystematicField::kMaxNodes);
+  const double sign = config_.scale.sign;
+  // u = sign j: the grid runs up in u whatever the sign.
+  const double u_begin = std::min(sign * j_lo, sign * j_hi);
+  const double step = (j_hi - j_lo) / (nodes - 1);
+  std::array<double, fit::SystematicField::kMaxModes> e{};
+  const std::span<double> parameter_modes(e.data(), e.size() - 1);  // the last one: the misfit
+  const int modes = tick_scale_.map_error_modes(sign * u_begin, parameter_modes);
+  if (modes <= 0) return {};
+  // The parameters' modes, and the map's misfit at the ticks as one more: the model's own
+  // error that its covariance does not hold (the ticks' residual pattern, carried over to
+  // the pointer rows as it is).
+  fit::SystematicField field(u_begin, step, nodes, modes + 1);
+  for (int k = 0; k < nodes; ++k) {
+    const double u = field.node_incr(k);
+    if (tick_scale_.map_error_modes(sign * u, parameter_modes) != modes) return {};
+    for (int m = 0; m < modes; ++m) field.set_value(m, k, sign * e[static_cast<std::size_t>(m)]);
+    field.set_value(modes, k, sign * tick_scale_.map_misfit_incr(sign * u));
+  }
+  return field;
+}
+
 void PointerReadout::reset() {
   tracking_ = false;
   width_ = 0;

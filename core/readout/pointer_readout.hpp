@@ -27,6 +27,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/fit/systematic_field.hpp"
 #include "core/readout/column_profile.hpp"
 #include "core/readout/learned_background.hpp"
 #include "core/readout/line_fit.hpp"
@@ -68,6 +69,13 @@ class PointerReadout {
   /// map's own uncertainty; 0 in linear mode (a fixed scale is exact by definition), NaN
   /// while the tick scale is not ready.
   [[nodiscard]] double scale_sigma_incr(double position_incr) const;
+  /// The scale map's uncertainty as a field over position_incr (core/fit/systematic_field.hpp):
+  /// its independent 1-sigma patterns tabulated between the reference's first and last
+  /// ticks. Empty in linear mode or while the tick scale is not ready. Costs a few
+  /// hundred inversions of the map: call it when scale_generation() changes.
+  [[nodiscard]] fit::SystematicField scale_error_field() const;
+  /// Changes whenever the tick map is rebuilt (its field changes with it).
+  [[nodiscard]] int scale_generation() const { return tick_scale_.map_generation(); }
 
  private:
   bool check_frame(const cv::Mat& frame, PointerReading& out);

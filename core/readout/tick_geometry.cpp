@@ -506,11 +506,16 @@ TickGeometryFit fit_tick_geometry(std::span<TickObservation> observations, const
   return out;
 }
 
-double label_sigma(const TickGeometryFit& fit, double j, PixelRange rows) {
-  if (!fit.ok) return kNaN;
+namespace {
+
+// d label_at(x(j), rows) / d p at the fitted parameters: how a reading at j moves with each
+// parameter of the map (central differences; zero for those the model leaves out).
+bool label_gradient(const TickGeometryFit& fit, double j, PixelRange rows, GeometryVector& d) {
+  d.setZero();
+  if (!fit.ok) return false;
   const TickGeometry& g = fit.geometry;
   const double x = g.band_column(j, rows);
-  GeometryVector d = GeometryVector::Zero();
+  if (!std::isfinite(x)) return false;
   for (int k = 0; k < kGeometryParams; ++k) {
     if (fit.covariance(k, k) <= 0.0) continue;
     const double h = kSteps[static_cast<std::size_t>(k)];
@@ -522,8 +527,45 @@ double label_sigma(const TickGeometryFit& fit, double j, PixelRange rows) {
     const double jm = TickGeometry(xm, g.y_ref_px(), g.radius_px()).label_at(x, rows);
     d[k] = (jp - jm) / (2.0 * h);
   }
+  return d.allFinite();
+}
+
+}  // namespace
+
+double label_sigma(const TickGeometryFit& fit, double j, PixelRange rows) {
+  GeometryVector d;
+  if (!label_gradient(fit, j, rows, d)) return kNaN;
   const double variance = d.dot(fit.covariance * d);
   return variance >= 0.0 && std::isfinite(variance) ? std::sqrt(variance) : kNaN;
+}
+
+int label_error_modes(const TickGeometryFit& fit, double j, PixelRange rows, std::span<double> out) {
+  GeometryVector d;
+  if (!label_gradient(fit, j, rows, d)) return 0;
+  // C = L L^T on the free block, unit-diagonal scaled (mixed units), the others pinned.
+  GeometryMatrix scaled = GeometryMatrix::Identity();
+  GeometryVector scale = GeometryVector::Zero();
+  for (int k = 0; k < kGeometryParams; ++k) {
+    if (fit.covariance(k, k) > 0.0) scale[k] = std::sqrt(fit.covariance(k, k));
+  }
+  for (int a = 0; a < kGeometryParams; ++a) {
+    for (int b = 0; b < kGeometryParams; ++b) {
+      if (scale[a] > 0.0 && scale[b] > 0.0) scaled(a, b) = fit.covariance(a, b) / (scale[a] * scale[b]);
+    }
+  }
+  const Eigen::LDLT<GeometryMatrix> ldlt(scaled);
+  if (ldlt.info() != Eigen::Success) return 0;
+  // scaled = P^T L D L^T P: mode columns S P^T L sqrt(D).
+  const GeometryMatrix l = ldlt.matrixL();
+  const GeometryVector dd = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  const GeometryMatrix factor = ldlt.transpositionsP().transpose() * (l * dd.asDiagonal());
+  int count = 0;
+  for (int m = 0; m < kGeometryParams && count < static_cast<int>(out.size()); ++m) {
+    const GeometryVector mode = scale.asDiagonal() * factor.col(m);
+    if (!(mode.cwiseAbs().maxCoeff() > 0.0)) continue;  // a pinned parameter's column
+    out[static_cast<std::size_t>(count++)] = d.dot(mode);
+  }
+  return count;
 }
 
 }  // namespace gyrod::core::readout

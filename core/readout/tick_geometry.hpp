@@ -118,4 +118,12 @@ struct TickGeometryPriors {
 /// down over frames).
 [[nodiscard]] double label_sigma(const TickGeometryFit& fit, double j, PixelRange rows);
 
+/// The same uncertainty as independent 1-sigma patterns over j: with C = L L^T (the fit's
+/// covariance), mode m's error of a position read at label j is d label / d p . L_m, so
+/// that the sum of their squares is label_sigma^2. Writes one value per mode into `out`
+/// (as many as the fit has free parameters, at most out.size()) and returns the count;
+/// 0 if the fit is not ok or j cannot be placed. Modes are the same functions of j for
+/// every j of one fit: a reading's errors at two places are correlated through them.
+int label_error_modes(const TickGeometryFit& fit, double j, PixelRange rows, std::span<double> out);
+
 }  // namespace gyrod::core::readout

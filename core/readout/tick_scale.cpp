@@ -306,10 +306,25 @@ void TickScale::build_reference() {
     reason_ = "the ticks do not fit a smooth scale (check scale.px_per_incr and scale.tick_rows)";
     return;
   }
+  first_label_ = ticks_[0].label;
+  last_label_ = ticks_[0].label;
   for (int t = 0; t < tick_count_; ++t) {
     TrackedTick& tick = ticks_[static_cast<std::size_t>(t)];
     tick.gain = fit_.geometry.shift_gain(tick.label, setup_.tick_rows);
+    first_label_ = std::min(first_label_, tick.label);
+    last_label_ = std::max(last_label_, tick.label);
   }
+  misfit_count_ = 0;
+  for (int o = 0; o < observations && misfit_count_ < kMaxTicks; ++o) {
+    const TickObservation& ob = observations_[static_cast<std::size_t>(o)];
+    if (ob.kind != TickObservation::Kind::mean || !ob.used) continue;
+    const double pitch = fit_.geometry.local_pitch_px(ob.label, ob.rows);
+    if (!(std::abs(pitch) > 0.0)) continue;
+    misfit_label_[static_cast<std::size_t>(misfit_count_)] = ob.label;
+    misfit_incr_[static_cast<std::size_t>(misfit_count_++)] =
+        (ob.value_px - fit_.geometry.band_column(ob.label, ob.rows)) / pitch;
+  }
+  ++map_generation_;
   zero_offset_px_ = setup_.scale.zero_px - fit_.geometry.band_column(0.0, setup_.tick_rows);
   pitch_ratio_ = fit_.geometry.local_pitch_px(0.0, setup_.tick_rows) / setup_.scale.px_per_incr;
   tick_sharpness(full_mean_, {0, width_}, setup_.polarity, reference_sharpness_);
@@ -460,6 +475,30 @@ double TickScale::shift_gain(double j) const {
 double TickScale::map_sigma_incr(double j) const {
   if (state_ != TickScaleState::ready) return kNaN;
   return label_sigma(fit_, j, setup_.pointer_rows);
+}
+
+double TickScale::map_misfit_incr(double j) const {
+  if (state_ != TickScaleState::ready || misfit_count_ == 0 || !std::isfinite(j)) return 0.0;
+  // The nearest used tick on each side (labels ascend with the column), linearly between.
+  int below = -1;
+  int above = -1;
+  for (int k = 0; k < misfit_count_; ++k) {
+    const int label = misfit_label_[static_cast<std::size_t>(k)];
+    if (label <= j && (below < 0 || label > misfit_label_[static_cast<std::size_t>(below)])) below = k;
+    if (label >= j && (above < 0 || label < misfit_label_[static_cast<std::size_t>(above)])) above = k;
+  }
+  if (below < 0) return misfit_incr_[static_cast<std::size_t>(above)];
+  if (above < 0) return misfit_incr_[static_cast<std::size_t>(below)];
+  const double jb = misfit_label_[static_cast<std::size_t>(below)];
+  const double ja = misfit_label_[static_cast<std::size_t>(above)];
+  const double eb = misfit_incr_[static_cast<std::size_t>(below)];
+  const double ea = misfit_incr_[static_cast<std::size_t>(above)];
+  return ja > jb ? eb + (ea - eb) * (j - jb) / (ja - jb) : eb;
+}
+
+int TickScale::map_error_modes(double j, std::span<double> out) const {
+  if (state_ != TickScaleState::ready) return 0;
+  return label_error_modes(fit_, j, setup_.pointer_rows, out);
 }
 
 }  // namespace gyrod::core::readout

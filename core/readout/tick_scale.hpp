@@ -28,6 +28,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -92,6 +93,18 @@ class TickScale {
   /// Systematic sigma (increments) of a reading at label position j: the map's own
   /// uncertainty, which does not average down over frames.
   [[nodiscard]] double map_sigma_incr(double j) const;
+  /// The same as independent patterns over j (label_error_modes): the count written into
+  /// `out`, 0 when not ready.
+  int map_error_modes(double j, std::span<double> out) const;
+  /// The map's own misfit at label position j: the residual of the ticks' means about
+  /// the fitted map (interpolated between ticks), in increments. What no parameter of the
+  /// chosen model takes up: a pattern of the map's model error (0 when not ready).
+  [[nodiscard]] double map_misfit_incr(double j) const;
+  /// Counts the maps built (each reference): a new value means a new map and new modes.
+  [[nodiscard]] int map_generation() const { return map_generation_; }
+  /// The labels of the reference's first and last ticks (the map holds between them).
+  [[nodiscard]] int first_label() const { return first_label_; }
+  [[nodiscard]] int last_label() const { return last_label_; }
 
   [[nodiscard]] const TickGeometryFit& geometry_fit() const { return fit_; }
   /// The configured zero_px minus the zero tick's column in the tick rows as seen.
@@ -149,6 +162,12 @@ class TickScale {
   std::array<TickObservation, kMaxTicks * kMaxBands> observations_{};
   int tick_count_ = 0;
   TickGeometryFit fit_;
+  int map_generation_ = 0;
+  std::array<int, kMaxTicks> misfit_label_{};  // the used mean observations, by label ...
+  std::array<double, kMaxTicks> misfit_incr_{};  // ... and their residual about the map
+  int misfit_count_ = 0;
+  int first_label_ = 0;
+  int last_label_ = 0;
   double zero_offset_px_ = kNaN;
   double pitch_ratio_ = kNaN;
 
