@@ -2,7 +2,10 @@
 // trigger on a synthetic series that needs it (a step, a slow drift, a correlated error,
 // a readout sigma that is too small, a run of rejected frames, the wrong kind), and its
 // absence on clean data and on outliers the robust loss is there for.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 #include <string>
@@ -15,6 +18,7 @@
 #include "core/fit/incremental_fitter.hpp"
 #include "core/fit/rejection_runs.hpp"
 #include "core/fit/residual_statistics.hpp"
+#include "core/fit/systematic_field.hpp"
 #include "tests/core/fit/fit_test_support.hpp"
 
 namespace gyrod::core::fit {
@@ -291,6 +295,86 @@ TEST(FitChecks, TheSystematicPartAddsInQuadratureAndDecidesConvergence) {
   IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::tape_zero));
   EXPECT_THROW(f.set_systematic_sigma_incr(-1e-4), InputError);
   EXPECT_THROW(f.set_systematic_sigma_incr(std::nan("")), InputError);
+}
+
+// The scale map's error as a field over u (systematic_field.hpp): a constant pattern is
+// the map's sigma at the mean, a pure scale error is taken up by the amplitude, and a
+// curved one moves b as much as the same pattern added to the readings does.
+TEST(FitChecks, ASystematicFieldGoesThroughTheFitsNormalEquations) {
+  const Series s = make_series(testing::tape_zero_spec(120.0, 0.002, 47));
+  const double b0 = OscillationModel::paper_tape_zero().mean_incr;
+  double lo = s.u_incr.front();
+  double hi = lo;
+  for (double u : s.u_incr) lo = std::min(lo, u), hi = std::max(hi, u);
+  constexpr int kNodes = 41;
+  const double step = (hi - lo) / (kNodes - 1);
+  const auto field_of = [&](const std::function<double(double)>& e) {
+    SystematicField field(lo, step, kNodes, 1);
+    for (int k = 0; k < kNodes; ++k) field.set_value(0, k, e(field.node_incr(k)));
+    return field;
+  };
+  const auto fitted = [&](const SystematicField& field, const std::function<double(double)>& added) {
+    IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::tape_zero));
+    f.set_systematic_field(field);
+    for (std::size_t i = 0; i < s.t_s.size(); ++i) {
+      f.add_sample(s.t_s[i], s.u_incr[i] + (added ? added(s.truth_incr[i]) : 0.0), 0.002);
+    }
+    const FitEstimate e = f.final_summary();
+    EXPECT_TRUE(e.mean_incr && e.mean_sigma_sys_incr);
+    return std::pair{e.mean_incr ? e.mean_incr->value : NAN, f.field_sigma_incr()};
+  };
+  // Constant: exactly its value, and it is mean_sigma_sys.
+  {
+    const auto [b, sigma] = fitted(field_of([](double) { return 2e-4; }), {});
+    EXPECT_NEAR(sigma, 2e-4, 2e-7);
+  }
+  // A scale error of 1e-3 (6e-3 incr at the swing's ends) changes the amplitude, not b.
+  const auto scale = [&](double u) { return 1e-3 * (u - b0); };
+  {
+    const auto [b, sigma] = fitted(field_of(scale), {});
+    EXPECT_LT(sigma, 2e-5);
+    const auto [b_scaled, unused] = fitted({}, scale);
+    EXPECT_NEAR(b_scaled, b, 2e-5);
+  }
+  // Curved: the field's sigma is the shift of b that the same pattern in the data causes.
+  const auto curved = [&](double u) { return 3e-5 * (u - b0) * (u - b0); };
+  const auto [b_plain, sigma] = fitted(field_of(curved), {});
+  const auto [b_curved, unused] = fitted({}, curved);
+  const double shift = std::abs(b_curved - b_plain);
+  EXPECT_GT(shift, 1e-4) << "the test's pattern must matter";
+  EXPECT_NEAR(sigma, shift, 0.1 * shift);
+  // An empty field removes it again.
+  IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::tape_zero));
+  f.set_systematic_field(field_of(curved));
+  f.set_systematic_field({});
+  testing::run(f, s);
+  EXPECT_EQ(f.field_sigma_incr(), 0.0);
+  ASSERT_TRUE(f.estimate().mean_sigma_sys_incr);
+  EXPECT_EQ(*f.estimate().mean_sigma_sys_incr, 0.0);
+}
+
+TEST(FitChecks, ASystematicFieldChecksItsGridAndValues) {
+  EXPECT_THROW(SystematicField(0.0, 0.5, 1, 1), InputError);
+  EXPECT_THROW(SystematicField(0.0, 0.5, SystematicField::kMaxNodes + 1, 1), InputError);
+  EXPECT_THROW(SystematicField(0.0, 0.5, 10, 0), InputError);
+  EXPECT_THROW(SystematicField(0.0, 0.5, 10, SystematicField::kMaxModes + 1), InputError);
+  EXPECT_THROW(SystematicField(0.0, 0.0, 10, 1), InputError);
+  SystematicField field(-1.0, 0.5, 5, 2);
+  EXPECT_THROW(field.set_value(2, 0, 1.0), InputError);
+  EXPECT_THROW(field.set_value(0, 5, 1.0), InputError);
+  EXPECT_THROW(field.set_value(0, 0, std::nan("")), InputError);
+  for (int k = 0; k < 5; ++k) {
+    field.set_value(0, k, field.node_incr(k));
+    field.set_value(1, k, 1.0);
+  }
+  std::array<double, SystematicField::kMaxModes> e{};
+  field.values(0.3, e);  // linear between the nodes
+  EXPECT_NEAR(e[0], 0.3, 1e-12);
+  EXPECT_EQ(e[1], 1.0);
+  field.values(7.0, e);  // constant beyond the grid
+  EXPECT_NEAR(e[0], 1.0, 1e-12);
+  field.values(-9.0, e);
+  EXPECT_NEAR(e[0], -1.0, 1e-12);
 }
 
 // The wrong kind: a tape swing measured as gyro, a gyro swing as tape zero, a tape

@@ -1,6 +1,7 @@
 // The display-to-image map fitted to synthetic tick observations from a known geometry.
 #include "core/readout/tick_geometry.hpp"
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -113,6 +114,37 @@ TEST(TickGeometry, OffCentreDistortionIsExtrapolatedToThePointerRows) {
     const TickGeometryFit plain = fit_tick_geometry(obs_linear, linear_only);
     EXPECT_GT(worst_label_error(plain, truth), 5.0 * worst) << k1;
   }
+}
+
+TEST(TickGeometry, TheErrorModesAreTheSigmaAsPatterns) {
+  const TickGeometry truth(params(318.0, 15.625, 0.001, 250.0, 320.0, -0.08, 0.0), 190.0, 400.0);
+  auto obs = observe(truth, 0.002, 0.0, 5);
+  const TickGeometryFit fit = fit_tick_geometry(obs, priors());
+  ASSERT_TRUE(fit.ok);
+  ASSERT_GE(fit.model, GeometryModel::radial);
+  std::array<double, 8> modes{};
+  int count = -1;
+  double spread = 0.0;  // how much the patterns change over the swing
+  std::array<double, 8> at_zero{};
+  for (double j : {-6.0, -2.5, 0.0, 3.0, 6.5}) {
+    const int n = label_error_modes(fit, j, kPointerRows, modes);
+    if (count < 0) count = n;
+    EXPECT_EQ(n, count) << "the same modes at every j";
+    double sum = 0.0;
+    for (int m = 0; m < n; ++m) sum += modes[static_cast<std::size_t>(m)] * modes[static_cast<std::size_t>(m)];
+    const double s = label_sigma(fit, j, kPointerRows);
+    EXPECT_NEAR(std::sqrt(sum), s, 1e-3 * s) << j;
+    if (j == 0.0) at_zero = modes;
+    if (j == 6.5) {
+      for (int m = 0; m < n; ++m) spread += std::abs(modes[static_cast<std::size_t>(m)] - at_zero[static_cast<std::size_t>(m)]);
+    }
+  }
+  // One per free parameter (x0, pitch, roll, cx, cy, k1 and perhaps k2).
+  EXPECT_GE(count, 6);
+  EXPECT_GT(spread, 0.0);
+  std::array<double, 2> few{};
+  EXPECT_EQ(label_error_modes(fit, 0.0, kPointerRows, few), 2) << "never more than out holds";
+  EXPECT_EQ(label_error_modes(TickGeometryFit{}, 0.0, kPointerRows, modes), 0);
 }
 
 TEST(TickGeometry, GraduationErrorsBuyNoTermsAndShowInSigma) {

@@ -1,5 +1,6 @@
 // The tick-referenced scale through the readout: the pointer read against the ticks of
 // the same frames, on simulated displays that move in the camera's view.
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -60,6 +61,22 @@ TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
   EXPECT_LE(run.readout.tick_rows().end, scene.tick_bottom_px + 2);
   EXPECT_NEAR(run.readout.tick_scale().zero_offset_px(), 0.0, 0.01);
   EXPECT_NEAR(run.readout.tick_scale().pitch_ratio(), 1.0, 1e-3);
+  // The map's uncertainty as a field over the readings (core/fit/systematic_field.hpp):
+  // built twice (first frame, then the average), its modes' root-sum-square is the
+  // map's sigma, and its last mode, the ticks' misfit about the map, is small on a clean display.
+  EXPECT_EQ(run.readout.scale_generation(), 2);
+  const fit::SystematicField field = run.readout.scale_error_field();
+  ASSERT_FALSE(field.empty());
+  EXPECT_GE(field.modes(), 3);
+  for (double u : {-3.0, 0.0, 2.5}) {
+    std::array<double, fit::SystematicField::kMaxModes> e{};
+    field.values(u, e);
+    double sum = 0.0;
+    for (int m = 0; m + 1 < field.modes(); ++m) sum += e[static_cast<std::size_t>(m)] * e[static_cast<std::size_t>(m)];
+    const double s = run.readout.scale_sigma_incr(u);
+    EXPECT_NEAR(std::sqrt(sum), s, 0.05 * s + 1e-7) << u;
+    EXPECT_LT(std::abs(e[static_cast<std::size_t>(field.modes() - 1)]), 1e-3) << u;
+  }
 }
 
 TEST(TickScale, AKnockedCameraDoesNotMoveTheReading) {
