@@ -276,7 +276,7 @@ struct ChainResult {
   double worst_error_incr = NAN;
   double worst_stat_incr = NAN;
   double worst_sys_incr = NAN;
-  double first_over_t_s = NAN;          // the first converged frame with |z| > 5
+  double first_over_t_s = NAN;           // the first converged frame with |z| > 5
   std::array<double, 14> map_bin_sum{};  // map and pointer error by u - b in 1-incr bins from -7
   std::array<double, 14> ptr_bin_sum{};
   std::array<int, 14> bin_n{};
@@ -707,33 +707,32 @@ int main(int argc, char** argv) {
           const SimulationParams params = draw_scene(scene, signal, i, o.holdout, o.duration_scale);
           results[static_cast<std::size_t>(i)] = run_one(params, signal, per_instrument);
           if (g_diag) {
-            for (const ChainResult* c : {&results[static_cast<std::size_t>(i)].surveyor,
-                                         &results[static_cast<std::size_t>(i)].truth}) {
+            for (const ChainResult* c :
+                 {&results[static_cast<std::size_t>(i)].surveyor, &results[static_cast<std::size_t>(i)].truth}) {
               const double n = std::max<double>(1.0, static_cast<double>(c->diag_frames));
-              std::fprintf(stderr,
-                           "diag %s %s seed %d %s: err %+.2e sigma %.2e (stat %.2e sys %.2e) z %+.1f | "
-                           "map err avg %+.2e at mean %+.2e (z_sys %+.1f) pointer err avg %+.2e | %s | k1 %+.3f "
-                           "c (%+.0f,%+.0f) | %s conv>5 %zu first at %.0f s; worst z %+.1f at %.0f s: err %+.2e stat %.2e "
-                           "sys %.2e\n",
-                           scene.c_str(), name(signal), i, c == &results[static_cast<std::size_t>(i)].surveyor
-                                                                ? "surveyor"
-                                                                : "truth",
-                           c->final_error_incr, c->final_sigma_incr, c->final_sigma_stat_incr,
-                           c->final_sigma_sys_incr, c->final_error_incr / c->final_sigma_incr,
-                           c->map_error_sum_incr / n, c->map_error_at_mean_incr,
-                           c->map_error_at_mean_incr / c->final_sigma_sys_incr, c->pointer_error_sum_incr / n,
-                           c->diag_text.c_str(), params.scene.distortion.k1, params.scene.distortion.centre_dx_px,
-                           params.scene.distortion.centre_dy_px, c->final_state.c_str(),
-                           c->converged_error_incr.size(), c->first_over_t_s, c->worst_z, c->worst_t_s,
-                           c->worst_error_incr, c->worst_stat_incr, c->worst_sys_incr);
-            const ChainResult& tc = results[static_cast<std::size_t>(i)].truth;
-            std::fprintf(stderr, "diag  bins u-b from -7: map err 1e-4 incr:");
-            for (std::size_t b = 0; b < 14; ++b)
-              std::fprintf(stderr, " %+.1f", tc.bin_n[b] > 0 ? 1e4 * tc.map_bin_sum[b] / tc.bin_n[b] : NAN);
-            std::fprintf(stderr, "\ndiag  pointer err 1e-4 incr:");
-            for (std::size_t b = 0; b < 14; ++b)
-              std::fprintf(stderr, " %+.1f", tc.bin_n[b] > 0 ? 1e4 * tc.ptr_bin_sum[b] / tc.bin_n[b] : NAN);
-            std::fprintf(stderr, "\n");
+              std::fprintf(
+                  stderr,
+                  "diag %s %s seed %d %s: err %+.2e sigma %.2e (stat %.2e sys %.2e) z %+.1f | "
+                  "map err avg %+.2e at mean %+.2e (z_sys %+.1f) pointer err avg %+.2e | %s | k1 %+.3f "
+                  "c (%+.0f,%+.0f) | %s conv>5 %zu first at %.0f s; worst z %+.1f at %.0f s: err %+.2e stat %.2e "
+                  "sys %.2e\n",
+                  scene.c_str(), name(signal), i,
+                  c == &results[static_cast<std::size_t>(i)].surveyor ? "surveyor" : "truth", c->final_error_incr,
+                  c->final_sigma_incr, c->final_sigma_stat_incr, c->final_sigma_sys_incr,
+                  c->final_error_incr / c->final_sigma_incr, c->map_error_sum_incr / n, c->map_error_at_mean_incr,
+                  c->map_error_at_mean_incr / c->final_sigma_sys_incr, c->pointer_error_sum_incr / n,
+                  c->diag_text.c_str(), params.scene.distortion.k1, params.scene.distortion.centre_dx_px,
+                  params.scene.distortion.centre_dy_px, c->final_state.c_str(), c->converged_error_incr.size(),
+                  c->first_over_t_s, c->worst_z, c->worst_t_s, c->worst_error_incr, c->worst_stat_incr,
+                  c->worst_sys_incr);
+              const ChainResult& tc = results[static_cast<std::size_t>(i)].truth;
+              std::fprintf(stderr, "diag  bins u-b from -7: map err 1e-4 incr:");
+              for (std::size_t b = 0; b < 14; ++b)
+                std::fprintf(stderr, " %+.1f", tc.bin_n[b] > 0 ? 1e4 * tc.map_bin_sum[b] / tc.bin_n[b] : NAN);
+              std::fprintf(stderr, "\ndiag  pointer err 1e-4 incr:");
+              for (std::size_t b = 0; b < 14; ++b)
+                std::fprintf(stderr, " %+.1f", tc.bin_n[b] > 0 ? 1e4 * tc.ptr_bin_sum[b] / tc.bin_n[b] : NAN);
+              std::fprintf(stderr, "\n");
             }
           }
         } catch (const std::exception& e) {

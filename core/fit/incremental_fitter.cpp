@@ -642,8 +642,7 @@ void IncrementalFitter::update_report() {
     predicted_time_s_.reset();
     return;
   }
-  const double white_target =
-      std::sqrt(target * target - systematic * systematic) / std::max(1.0, f.sigma_inflation);
+  const double white_target = std::sqrt(target * target - systematic * systematic) / std::max(1.0, f.sigma_inflation);
   const std::int64_t n = store_.size();
   if (!predicted_time_s_ || n >= next_prediction_) {
     next_prediction_ = n + kPredictEvery;

@@ -163,7 +163,7 @@ class TickScale {
   int tick_count_ = 0;
   TickGeometryFit fit_;
   int map_generation_ = 0;
-  std::array<int, kMaxTicks> misfit_label_{};  // the used mean observations, by label ...
+  std::array<int, kMaxTicks> misfit_label_{};    // the used mean observations, by label ...
   std::array<double, kMaxTicks> misfit_incr_{};  // ... and their residual about the map
   int misfit_count_ = 0;
   int first_label_ = 0;

@@ -136,7 +136,8 @@ TEST(TickGeometry, TheErrorModesAreTheSigmaAsPatterns) {
     EXPECT_NEAR(std::sqrt(sum), s, 1e-3 * s) << j;
     if (j == 0.0) at_zero = modes;
     if (j == 6.5) {
-      for (int m = 0; m < n; ++m) spread += std::abs(modes[static_cast<std::size_t>(m)] - at_zero[static_cast<std::size_t>(m)]);
+      for (int m = 0; m < n; ++m)
+        spread += std::abs(modes[static_cast<std::size_t>(m)] - at_zero[static_cast<std::size_t>(m)]);
     }
   }
   // One per free parameter (x0, pitch, roll, cx, cy, k1 and perhaps k2).
