@@ -324,6 +324,35 @@ void TickScale::build_reference() {
     misfit_incr_[static_cast<std::size_t>(misfit_count_++)] =
         (ob.value_px - fit_.geometry.band_column(ob.label, ob.rows)) / pitch;
   }
+  // Only the smooth part is the model's error: a graduation error moves one tick, not the
+  // display's lines, and white scatter is the covariance's (Birge-scaled) business. So
+  // the residuals averaged over neighbouring ticks, with the white scatter's expected share
+  // of that average (from the residuals' first differences) removed in quadrature.
+  if (misfit_count_ >= 3) {
+    constexpr int kHalfWindow = 4;
+    double diff2 = 0.0;
+    for (int k = 1; k < misfit_count_; ++k) {
+      const double d = misfit_incr_[static_cast<std::size_t>(k)] - misfit_incr_[static_cast<std::size_t>(k - 1)];
+      diff2 += d * d;
+    }
+    const double white_var = 0.5 * diff2 / (misfit_count_ - 1);
+    std::array<double, kMaxTicks> smooth{};
+    double smooth2 = 0.0;
+    double expected2 = 0.0;
+    for (int k = 0; k < misfit_count_; ++k) {
+      const int a = std::max(0, k - kHalfWindow);
+      const int b = std::min(misfit_count_ - 1, k + kHalfWindow);
+      double sum = 0.0;
+      for (int i = a; i <= b; ++i) sum += misfit_incr_[static_cast<std::size_t>(i)];
+      smooth[static_cast<std::size_t>(k)] = sum / (b - a + 1);
+      smooth2 += smooth[static_cast<std::size_t>(k)] * smooth[static_cast<std::size_t>(k)];
+      expected2 += white_var / (b - a + 1);
+    }
+    const double keep = smooth2 > 0.0 ? std::sqrt(std::max(0.0, 1.0 - expected2 / smooth2)) : 0.0;
+    for (int k = 0; k < misfit_count_; ++k) {
+      misfit_incr_[static_cast<std::size_t>(k)] = keep * smooth[static_cast<std::size_t>(k)];
+    }
+  }
   ++map_generation_;
   zero_offset_px_ = setup_.scale.zero_px - fit_.geometry.band_column(0.0, setup_.tick_rows);
   pitch_ratio_ = fit_.geometry.local_pitch_px(0.0, setup_.tick_rows) / setup_.scale.px_per_incr;
