@@ -21,7 +21,11 @@
 // is tuned on; report it separately.
 //
 //   bench_trust_scenes [--seeds 50] [--scenes clean,step,...] [--signals gyro,tape-zero]
-//                      [--duration-scale 1] [--threads 2] [--holdout] [--list]
+//                      [--duration-scale 1] [--threads 2] [--holdout] [--diag] [--list]
+// --diag prints per run (stderr) the final mean's error split into the tick map's part
+// (fitted against the true map at the pointer's read column) and the pointer's, σ's
+// statistical and systematic parts, the map's model and misfit, and the worst
+// `converged` frame.
 #include <algorithm>
 #include <array>
 #include <atomic>
