@@ -96,8 +96,9 @@ class TickScale {
   /// The same as independent patterns over j (label_error_modes): the count written into
   /// `out`, 0 when not ready.
   int map_error_modes(double j, std::span<double> out) const;
-  /// The map's own misfit at label position j: the residual of the ticks' means about
-  /// the fitted map (interpolated between ticks), in increments. What no parameter of the
+  /// The map's own misfit at label position j: the smooth part of the ticks' residuals
+  /// about the fitted map (averaged over 9 ticks, the white scatter's expected share
+  /// removed; interpolated between ticks), in increments. What no parameter of the
   /// chosen model takes up: a pattern of the map's model error (0 when not ready).
   [[nodiscard]] double map_misfit_incr(double j) const;
   /// Counts the maps built (each reference): a new value means a new map and new modes.
