@@ -43,6 +43,7 @@ add_subdirectory(config)
 add_subdirectory(link)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+add_subdirectory(golden)
 
 # The targets scripts/run-tests builds and runs under ThreadSanitizer.
 get_property(threaded_tests GLOBAL PROPERTY GYROD_THREADED_TESTS)
