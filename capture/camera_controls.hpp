@@ -32,7 +32,6 @@ struct ControlOutcome {
 struct ControlReport {
   std::vector<ControlOutcome> controls;
   std::vector<std::string> problems;  ///< auto modes left on, values refused or changed by the driver
-  [[nodiscard]] bool all_locked() const { return problems.empty(); }
   [[nodiscard]] const ControlOutcome* find(std::uint32_t id) const;
 };
 

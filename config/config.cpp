@@ -21,22 +21,10 @@ bool MeasurementConfig::autostart_for(SourceConfig::Kind source) const {
   return source != SourceConfig::Kind::v4l2;
 }
 
-const char* to_string(MeasurementKind kind) {
-  switch (kind) {
-    case MeasurementKind::tape_zero:
-      return "tape-zero";
-    case MeasurementKind::tracking:
-      return "tracking";
-    case MeasurementKind::gyro:
-      break;
-  }
-  return "gyro";
-}
-
 std::optional<MeasurementKind> measurement_kind_from(std::string_view name) {
-  if (name == "gyro") return MeasurementKind::gyro;
-  if (name == "tape-zero") return MeasurementKind::tape_zero;
-  if (name == "tracking") return MeasurementKind::tracking;
+  for (const auto kind : {MeasurementKind::gyro, MeasurementKind::tape_zero, MeasurementKind::tracking}) {
+    if (name == core::fit::to_string(kind)) return kind;
+  }
   return std::nullopt;
 }
 

@@ -12,10 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "core/fit/fit_config.hpp"
+#include "core/readout/readout_config.hpp"
+
 namespace gyrod::config {
 
-/// What a measurement measures (NOTES.md, "Who uses it and how").
-enum class MeasurementKind { tape_zero, gyro, tracking };
+/// What a measurement measures (NOTES.md, "Who uses it and how"): the fitter's type.
+using MeasurementKind = core::fit::MeasurementKind;
 
 /// How fast a replay or the simulator delivers frames.
 struct Pacing {
@@ -70,7 +73,7 @@ struct ScaleConfig {
 };
 
 struct PointerConfig {
-  enum class Polarity { dark, bright };
+  using Polarity = core::readout::Polarity;
   std::array<int, 2> rows{240, 330};  ///< half-open image-row range [y0, y1) holding the pointer
   Polarity polarity = Polarity::dark;
   // Optional readout tuning (issue 3, docs/readout.md).
@@ -212,8 +215,8 @@ struct Config {
   bool operator==(const Config&) const = default;
 };
 
-// Names as they appear in the config file and on the socket.
-[[nodiscard]] const char* to_string(MeasurementKind kind);
+// Names as they appear in the config file and on the socket (a kind's name:
+// core::fit::to_string).
 [[nodiscard]] std::optional<MeasurementKind> measurement_kind_from(std::string_view name);
 [[nodiscard]] const char* to_string(SourceConfig::Kind kind);
 [[nodiscard]] std::string to_string(const Pacing& pacing);

@@ -6,8 +6,7 @@ core::readout::ReadoutConfig readout_settings(const Config& config) {
   core::readout::ReadoutConfig r;
   r.scale = {config.scale.zero_px, config.scale.px_per_incr, config.scale.sign};
   r.pointer_rows = {config.pointer.rows[0], config.pointer.rows[1]};
-  r.polarity = config.pointer.polarity == PointerConfig::Polarity::bright ? core::readout::Polarity::bright
-                                                                          : core::readout::Polarity::dark;
+  r.polarity = config.pointer.polarity;
   r.tuning.track_half_width_px = config.pointer.tracking_half_width_px;
   r.tuning.min_contrast_dn = config.pointer.min_contrast_dn;
   r.tuning.tick_masking = core::readout::parse_tick_masking(config.pointer.tick_masking, "pointer.tick_masking");

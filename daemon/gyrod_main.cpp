@@ -38,8 +38,7 @@ recording with the records on stdout:
                                                  a recording, as fast as it goes, NDJSON out
 
 Without --config every key has its default (docs/config.md): the simulated gyro.
-Exit status: 0 clean end, 1 failure, 2 bad command line or config,
-69 no pipeline for this configuration.)";
+Exit status: 0 clean end, 1 failure, 2 bad command line or config.)";
 
 struct Options {
   std::string config_path;
@@ -169,13 +168,7 @@ int gyrod_main(int argc, char** argv, const GyrodHooks& hooks) {
 
   try {
     capture::UniqueFd signals = block_signals();
-    std::unique_ptr<Pipeline> pipeline;
-    try {
-      pipeline = hooks.make_pipeline(config);
-    } catch (const PipelineUnavailable& e) {
-      log::error("%s", e.what());
-      return kExitUnavailable;
-    }
+    std::unique_ptr<Pipeline> pipeline = hooks.make_pipeline(config);
     auto leds = hooks.make_leds ? hooks.make_leds(config.leds) : default_leds(config.leds);
     SystemdNotifier notifier;
     DaemonOptions options{config, o.to_stdout, !o.to_stdout || o.journal};

@@ -17,12 +17,10 @@ struct GyrodHooks {
   std::function<std::unique_ptr<LedBackend>(const config::LedConfig&)> make_leds;
 };
 
-/// Exit status: 0 clean end; 1 failure at run time; 2 bad command line or config;
-/// 69 (EX_UNAVAILABLE) no pipeline for this configuration.
+/// Exit status: 0 clean end; 1 failure at run time; 2 bad command line or config.
 int gyrod_main(int argc, char** argv, const GyrodHooks& hooks);
 
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitUnavailable = 69;
 
 }  // namespace gyrod::daemon

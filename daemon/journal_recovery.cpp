@@ -155,9 +155,9 @@ JournalScan scan_and_recover(const std::string& journal_directory) {
       continue;
     }
     log::notice("journal: recovered measurement %.*s (%s): %lld samples up to t = %.3f s%s",
-                static_cast<int>(report.id.view().size()), report.id.view().data(), config::to_string(c.info->kind),
-                static_cast<long long>(report.samples), report.last_t_s.value_or(0.0),
-                report.discarded_bytes > 0 ? "; a torn last record was cut off" : "");
+                static_cast<int>(report.id.view().size()), report.id.view().data(),
+                std::string(core::fit::to_string(c.info->kind)).c_str(), static_cast<long long>(report.samples),
+                report.last_t_s.value_or(0.0), report.discarded_bytes > 0 ? "; a torn last record was cut off" : "");
     if (!report.damaged_copy.empty()) {
       log::warning(
           "journal: %s was damaged before its end (%llu bytes after the damage were not used); the original "

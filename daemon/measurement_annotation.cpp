@@ -58,7 +58,7 @@ std::string annotation_problem(const MeasurementInfo& info, const MeasurementMet
   }
   if (delta.readings.empty()) return {};
   if (info.kind != MeasurementKind::tracking) {
-    return id + " is a " + std::string(config::to_string(info.kind)) +
+    return id + " is a " + std::string(core::fit::to_string(info.kind)) +
            " measurement: circle readings belong to a tracking measurement";
   }
   if (info.metadata.readings.size() + delta.readings.size() > kMaxReadings) {

@@ -39,18 +39,6 @@ std::optional<double> finite(double x) {
   return x;
 }
 
-MeasurementKind to_kind(core::fit::MeasurementKind kind) {
-  switch (kind) {
-    case core::fit::MeasurementKind::tape_zero:
-      return MeasurementKind::tape_zero;
-    case core::fit::MeasurementKind::tracking:
-      return MeasurementKind::tracking;
-    case core::fit::MeasurementKind::gyro:
-      break;
-  }
-  return MeasurementKind::gyro;
-}
-
 FitFields to_fit_fields(const core::fit::FitEstimate& e) {
   FitFields f;
   f.state = to_fit_state(e.state);
@@ -75,7 +63,7 @@ FitFields to_fit_fields(const core::fit::FitEstimate& e) {
   f.residual_chi2 = e.checks.chi2_per_dof;
   if (e.mean_incr) f.sigma_inflation = e.checks.sigma_inflation;
   f.rejected_recent = e.checks.rejected_recent_fraction;
-  if (e.likely_kind) f.likely_kind = to_kind(*e.likely_kind);
+  f.likely_kind = e.likely_kind;
   return f;
 }
 

@@ -91,8 +91,9 @@ std::optional<Reading> w1k_of(const SummaryRecord& r) {
 void check_role_rules(const SummaryRecord& r, Role role) {
   const std::string id = id_of(r);
   if (r.info.kind != kind_of(role)) {
-    throw InputError(std::string(name_of(role)) + ": result " + id + " is a " + config::to_string(r.info.kind) +
-                     " measurement; choose a " + config::to_string(kind_of(role)) + " one (RESULTS lists them)");
+    throw InputError(std::string(name_of(role)) + ": result " + id + " is a " +
+                     std::string(core::fit::to_string(r.info.kind)) + " measurement; choose a " +
+                     std::string(core::fit::to_string(kind_of(role))) + " one (RESULTS lists them)");
   }
   if (is_setting(role) && r.info.metadata.z_gon) {
     throw InputError(std::string(name_of(role)) + ": result " + id +
@@ -435,8 +436,9 @@ MeasurementSet build_measurement_set(const std::vector<SummaryRecord>& results, 
   set.skipped = std::move(unique);
   for (const auto& [role, r] : used) {
     set.sources[name_of(role)] = id_of(*r);
-    set.members.push_back(SetMember{name_of(role), id_of(*r), config::to_string(r->info.kind), r->info.started_utc,
-                                    r->info.context.source, r->info.context.camera, r->info.metadata.note_text()});
+    set.members.push_back(SetMember{name_of(role), id_of(*r), std::string(core::fit::to_string(r->info.kind)),
+                                    r->info.started_utc, r->info.context.source, r->info.context.camera,
+                                    r->info.metadata.note_text()});
   }
   return set;
 }

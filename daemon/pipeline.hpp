@@ -98,13 +98,7 @@ class Pipeline {
   [[nodiscard]] virtual std::optional<std::int64_t> source_frames_lost() const { return std::nullopt; }
 };
 
-/// Makes the pipeline for a configuration. Throws PipelineUnavailable if this gyrod
-/// has no pipeline for it, InputError/SystemError as start() does.
+/// Makes the pipeline for a configuration. Throws InputError/SystemError as start() does.
 using PipelineFactory = std::function<std::unique_ptr<Pipeline>(const config::Config&)>;
-
-class PipelineUnavailable : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 }  // namespace gyrod::daemon

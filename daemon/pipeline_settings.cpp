@@ -25,18 +25,6 @@ capture::Pacing to_capture_pacing(const config::Pacing& pacing) {
   return capture::Pacing::realtime();
 }
 
-core::fit::MeasurementKind to_fit_kind(config::MeasurementKind kind) {
-  switch (kind) {
-    case config::MeasurementKind::tape_zero:
-      return core::fit::MeasurementKind::tape_zero;
-    case config::MeasurementKind::tracking:
-      return core::fit::MeasurementKind::tracking;
-    case config::MeasurementKind::gyro:
-      break;
-  }
-  return core::fit::MeasurementKind::gyro;
-}
-
 }  // namespace
 
 sim::SimulationParams simulation_params(const config::Config& config) {
@@ -121,7 +109,7 @@ void check_settings(const config::Config& config) {
 }
 
 core::fit::FitConfig fit_config(const MeasurementSetup& setup, double frame_rate_hz) {
-  core::fit::FitConfig f = core::fit::FitConfig::defaults_for(to_fit_kind(setup.info.kind));
+  core::fit::FitConfig f = core::fit::FitConfig::defaults_for(setup.info.kind);
   f.fit_drift = setup.model.drift;
   f.fit_overtone = setup.model.overtone;
   f.loss = setup.robust ? core::fit::RobustLoss::huber : core::fit::RobustLoss::none;

@@ -61,7 +61,7 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
   if (journal_ != nullptr) journal_->open(r.info);
   publisher_.started(MeasurementStarted{r.info, requester, tag});
   log::info("measurement %.*s (%s) started", static_cast<int>(r.info.id.view().size()), r.info.id.view().data(),
-            config::to_string(kind));
+            std::string(core::fit::to_string(kind)).c_str());
   running_ = std::move(r);
   stats_.measuring = true;
   link_started(running_->info, metadata);
@@ -219,6 +219,7 @@ void ProcessingLoop::publish_fit_event(FitEventRecord& event, const MeasurementI
 void ProcessingLoop::run() {
   if (config_.measurement.autostart_for(config_.source.kind)) begin(config_.measurement.kind, {}, 0, "");
   PipelineFrame frame;
+  bool stream_ended = false;
   try {
     while (!stop_.load()) {
       handle_commands();
@@ -230,7 +231,7 @@ void ProcessingLoop::run() {
         on_frame(frame);
         service_recorder();  // a recording that reached its limit ends its measurement with this frame
       } else if (step == StepResult::end_of_stream) {
-        stream_ended_ = true;
+        stream_ended = true;
         break;
       } else {
         service_recorder();
@@ -249,8 +250,8 @@ void ProcessingLoop::run() {
     publisher_.idle();
     throw;
   }
-  if (running_) end(stream_ended_ ? EndReason::end_of_stream : EndReason::shutdown, {}, 0, "");
-  finish_recorder(stream_ended_ ? RecordingEnd::end_of_stream : RecordingEnd::shutdown);
+  if (running_) end(stream_ended ? EndReason::end_of_stream : EndReason::shutdown, {}, 0, "");
+  finish_recorder(stream_ended ? RecordingEnd::end_of_stream : RecordingEnd::shutdown);
   publisher_.idle();
 }
 

@@ -37,7 +37,6 @@ class ProcessingLoop {
   void run();
   /// From any thread.
   void request_stop() { stop_ = true; }
-  [[nodiscard]] bool stream_ended() const { return stream_ended_.load(); }
   /// The publisher failed (the --stdout reader went away): not a clean end.
   [[nodiscard]] bool publisher_failed() const { return publisher_failed_.load(); }
 
@@ -78,7 +77,6 @@ class ProcessingLoop {
   DaemonStats& stats_;
   Heartbeat& heartbeat_;
   std::atomic<bool> stop_{false};
-  std::atomic<bool> stream_ended_{false};
   std::atomic<bool> publisher_failed_{false};
 
   struct Running {

@@ -33,7 +33,7 @@ void write_fit_members(JsonWriter& w, const FitFields& fit) {
   w.field("residual_chi2", fit.residual_chi2);
   w.field("sigma_inflation", fit.sigma_inflation);
   w.field("rejected_recent", fit.rejected_recent);
-  if (fit.likely_kind) w.field("likely_kind", config::to_string(*fit.likely_kind));
+  if (fit.likely_kind) w.field("likely_kind", core::fit::to_string(*fit.likely_kind));
   w.field("state", to_string(fit.state));
   if (!fit.state_reason.empty()) w.field("state_reason", fit.state_reason.view());
 }
@@ -73,7 +73,7 @@ void write_frame(JsonWriter& w, const FrameRecord& frame) {
 
 void write_info_members(JsonWriter& w, const MeasurementInfo& info, bool with_readings) {
   w.field("id", info.id.view());
-  w.field("kind", config::to_string(info.kind));
+  w.field("kind", core::fit::to_string(info.kind));
   w.field("started", info.started_utc);
   write_metadata_members(w, info.metadata, with_readings);
   write_context_members(w, info.context);
@@ -207,7 +207,7 @@ void write_status(JsonWriter& w, const StatusRecord& status, std::string_view ta
   if (!tag.empty()) w.field("tag", tag);
   if (status.measurement) {
     w.field("measurement", status.measurement->id.view());
-    w.field("kind", config::to_string(status.measurement->kind));
+    w.field("kind", core::fit::to_string(status.measurement->kind));
     w.field("started", status.measurement->started_utc);
   }
   if (status.latest) {

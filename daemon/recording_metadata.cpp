@@ -13,7 +13,7 @@ nlohmann::json recording_metadata(const config::Config& config, nlohmann::json c
        {{"zero_px", config.scale.zero_px}, {"px_per_incr", config.scale.px_per_incr}, {"sign", config.scale.sign}}},
       {"pointer",
        {{"rows", {config.pointer.rows[0], config.pointer.rows[1]}},
-        {"polarity", config.pointer.polarity == config::PointerConfig::Polarity::dark ? "dark" : "bright"}}},
+        {"polarity", core::readout::name(config.pointer.polarity)}}},
   };
   return m;
 }

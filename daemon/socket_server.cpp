@@ -417,7 +417,8 @@ std::string SocketServer::target_check(TargetRequest& r) const {
   const MeasurementInfo* info = find_info(*r.id);
   if (info == nullptr) return "TARGET: no measurement with id " + *r.id + " (RESULTS lists them)";
   if (info->kind != MeasurementKind::gyro) {
-    return "TARGET: " + *r.id + " is a " + config::to_string(info->kind) + " measurement; z belongs to a gyro one";
+    return "TARGET: " + *r.id + " is a " + std::string(core::fit::to_string(info->kind)) +
+           " measurement; z belongs to a gyro one";
   }
   return {};
 }

@@ -78,7 +78,7 @@ int run_evaluate(const EvaluateOptions& o) {
   daemon::ExportSelection selection;
   selection.allow_mixed_scale = o.allow_mixed_scale || setup.allow_mixed_scale;
   for (const SetupEntry& e : setup.entries) {
-    info << e.label << ": " << config::to_string(e.config.measurement.kind) << " from " << e.source.string();
+    info << e.label << ": " << core::fit::to_string(e.config.measurement.kind) << " from " << e.source.string();
     if (!e.readings.empty()) info << " with " << e.metadata.readings.size() << " circle readings";
     info << '\n';
     EvaluationProgress progress;
