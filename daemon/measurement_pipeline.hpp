@@ -68,8 +68,6 @@ class MeasurementPipeline final : public Pipeline {
   // The running measurement (processing thread only).
   std::optional<core::fit::IncrementalFitter> fitter_;
   std::optional<double> first_timestamp_s_;
-  double last_timestamp_s_ = 0.0;
-  bool have_last_timestamp_ = false;
   FitFeed feed_;
   bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
   int wrong_size_cols_ = -1;    ///< the frame size last reported as unreadable
