@@ -75,8 +75,6 @@ class MeasurementPipeline final : public Pipeline {
   // The running measurement (processing thread only).
   std::optional<core::fit::IncrementalFitter> fitter_;
   std::optional<double> first_timestamp_s_;
-  double last_timestamp_s_ = 0.0;
-  bool have_last_timestamp_ = false;
   FitFeed feed_;
   bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
   bool band_decode_ = true;     ///< MJPEG: decode only the readout's rows (GYROD_MJPEG_DECODE)
