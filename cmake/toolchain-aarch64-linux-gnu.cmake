@@ -12,3 +12,7 @@ set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgc
 # qemu-aarch64-static finds the arm64 loader and libraries under / (multiarch paths).
 find_program(GYROD_QEMU_AARCH64 NAMES qemu-aarch64-static qemu-aarch64 REQUIRED)
 set(CMAKE_CROSSCOMPILING_EMULATOR ${GYROD_QEMU_AARCH64} -L /)
+# GCC's aarch64 note that passing some structs (std::pair<double, double>) changed in
+# GCC 10 (-Wpsabi): it concerns only linking with code built by GCC 9 or older, which
+# Debian 12's arm64 packages are not.
+set(CMAKE_CXX_FLAGS_INIT "-Wno-psabi")
