@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string>
+#include <system_error>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -312,7 +314,13 @@ TEST_F(ShippedGyrod, EveryThreadIsNamedAfterItsJob) {
 #else
   constexpr std::size_t kRuntimeThreads = 0;
 #endif
-  EXPECT_EQ(names.count("gyrod"), 1u + kRuntimeThreads)
+  // Under qemu-user (scripts/cross-test arm64) the process's executable is the emulator,
+  // which runs a thread of its own (its RCU thread), also named like the program.
+  std::error_code exe_error;
+  const std::string exe =
+      fs::read_symlink("/proc/" + std::to_string(gyrod.pid()) + "/exe", exe_error).filename().string();
+  const std::size_t emulator_threads = exe.find("qemu") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(names.count("gyrod"), 1u + kRuntimeThreads + emulator_threads)
       << "only the main thread keeps the program's name; threads:" << listed;
   gyrod.signal(SIGTERM);
   EXPECT_EQ(gyrod.wait(120s), 0) << gyrod.stderr_text();
