@@ -99,6 +99,8 @@ std::unique_ptr<Capture> open_capture(std::string_view source, const CaptureOpti
                                             ? std::make_unique<SimulatorSource>(options.simulation)
                                             : open_replay_source(spec.path, options);
   FakeDeviceConfig fake;
+  // Named after the source, not "/dev/video0": every log line says where frames come from.
+  fake.path = spec.kind == SourceSpec::Kind::sim ? std::string("sim") : "replay:" + spec.path;
   fake.pacing = options.pacing;
   fake.faults = options.faults;
   fake.formats = options.fake_formats;
