@@ -8,9 +8,9 @@
 
 namespace gyrod::capture::bench {
 
-std::vector<cv::Mat> simulator_frames(int distinct) {
+std::vector<cv::Mat> simulator_frames(int distinct, const char* scene) {
   sim::SimulationParams p;
-  sim::apply_scene_preset(p.scene, "hard");
+  sim::apply_scene_preset(p.scene, scene);
   p.timing.duration_s = 60.0;
   sim::MeasurementSimulator simulator(p);
   std::vector<cv::Mat> frames;

@@ -11,8 +11,8 @@
 
 namespace gyrod::capture::bench {
 
-/// `distinct` simulator frames (640x480, hard scene: noise, flicker, JPEG texture).
-std::vector<cv::Mat> simulator_frames(int distinct);
+/// `distinct` simulator frames of `scene` (640x480; "hard": noise, flicker, JPEG texture).
+std::vector<cv::Mat> simulator_frames(int distinct, const char* scene = "hard");
 
 /// Cycles pre-rendered GREY frames at `fps`, `count` frames in all.
 class CycledSource final : public FrameSource {

@@ -26,22 +26,6 @@
 
 namespace {
 
-// `distinct` frames of the simulator's `scene` (bench::simulator_frames for "hard").
-std::vector<cv::Mat> scene_frames(const char* scene, int distinct) {
-  if (std::string_view(scene) == "hard") return gyrod::capture::bench::simulator_frames(distinct);
-  gyrod::sim::SimulationParams p;
-  gyrod::sim::apply_scene_preset(p.scene, scene);
-  p.timing.duration_s = 60.0;
-  gyrod::sim::MeasurementSimulator simulator(p);
-  std::vector<cv::Mat> frames;
-  for (int i = 0; i < distinct; ++i) {
-    cv::Mat image;
-    simulator.render(*simulator.frame(i * 7), image);
-    frames.push_back(image.clone());
-  }
-  return frames;
-}
-
 // The rows the daemon's readout reads in the simulator's `scene`: its config as
 // daemon/pipeline_settings.cpp maps the `sim` source, fed one full frame.
 gyrod::codec::RowBands readout_band(const char* scene_name, const cv::Mat& first_frame) {
@@ -77,7 +61,7 @@ int main(int argc, char** argv) {
   };
   for (const Run run : {Run{"hard", 80}, Run{"hard", 95}, Run{"clean", 95}}) {
     const int quality = run.quality;
-    const auto images = scene_frames(run.scene, 16);
+    const auto images = gyrod::capture::bench::simulator_frames(16, run.scene);
     MjpegEncoder encoder(quality, false);
     std::vector<std::vector<std::uint8_t>> jpegs;
     std::size_t bytes = 0;

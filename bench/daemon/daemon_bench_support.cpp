@@ -20,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "capture/mjpeg_encoder.hpp"
 #include "capture/recording_writer.hpp"
 #include "sim/measurement_simulator.hpp"
 
@@ -52,18 +53,23 @@ sim::SimulationParams bench_simulation(std::int64_t frames, double fps) {
   return params;
 }
 
-std::int64_t write_sim_recording(const fs::path& path, const sim::SimulationParams& params) {
+std::int64_t write_sim_recording(const fs::path& path, const sim::SimulationParams& params,
+                                 std::optional<int> mjpeg_quality) {
   sim::MeasurementSimulator simulator(params);
-  capture::recording::Writer writer(path, {{"bench", "simulated gyro measurement"}}, 0.0);
+  capture::recording::Writer writer(
+      path, {{"bench", mjpeg_quality ? "simulated gyro measurement, MJPEG" : "simulated gyro measurement"}}, 0.0);
+  std::optional<capture::MjpegEncoder> encoder;
+  if (mjpeg_quality) encoder.emplace(*mjpeg_quality, false);
   cv::Mat image;
   capture::RawBuffer raw;
   raw.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
   while (const auto frame = simulator.next()) {
     simulator.render(*frame, image);
     if (!image.isContinuous()) image = image.clone();
-    raw.format = capture::packed_format(capture::PixelFormat::grey, static_cast<std::uint32_t>(image.cols),
-                                        static_cast<std::uint32_t>(image.rows));
-    raw.bytes = std::span<const std::uint8_t>(image.data, image.total());
+    raw.format = capture::packed_format(encoder ? capture::PixelFormat::mjpeg : capture::PixelFormat::grey,
+                                        static_cast<std::uint32_t>(image.cols), static_cast<std::uint32_t>(image.rows));
+    raw.bytes = encoder ? encoder->encode(image.data, image.cols, static_cast<int>(image.step[0]), image.rows)
+                        : std::span<const std::uint8_t>(image.data, image.total());
     raw.sequence = frame->sequence;
     raw.device_sequence = static_cast<std::uint32_t>(frame->sequence);
     raw.timestamp_us = std::llround(frame->t_s * 1e6);

@@ -37,9 +37,11 @@ class ScratchDir {
 /// scene, 640x480, `fps`, `frames` frames, no jitter and no lost frames.
 [[nodiscard]] sim::SimulationParams bench_simulation(std::int64_t frames, double fps = 25.0);
 
-/// Renders `params` into a native GREY recording (capture/recording_writer.hpp), as a
-/// camera session recorded by gyrod would be. Returns the frames written.
-std::int64_t write_sim_recording(const std::filesystem::path& path, const sim::SimulationParams& params);
+/// Renders `params` into a native recording (capture/recording_writer.hpp), as a camera
+/// session recorded by gyrod would be: GREY, or MJPEG at `mjpeg_quality` (what a UVC
+/// camera sends). Returns the frames written.
+std::int64_t write_sim_recording(const std::filesystem::path& path, const sim::SimulationParams& params,
+                                 std::optional<int> mjpeg_quality = std::nullopt);
 
 /// A gyrod config for `scene` ([scale], [pointer]) with the socket and the journal in
 /// `dir`, plus `extra` TOML. Returns its path (dir/gyrod.toml).

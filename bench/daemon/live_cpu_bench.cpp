@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -32,9 +33,6 @@
 #include <unistd.h>
 
 #include "bench/daemon/daemon_bench_support.hpp"
-#include "capture/mjpeg_encoder.hpp"
-#include "capture/recording_writer.hpp"
-#include "sim/measurement_simulator.hpp"
 
 namespace {
 
@@ -58,30 +56,6 @@ std::string thread_name(pid_t pid, int tid) {
   std::string name;
   std::getline(in, name);
   return name;
-}
-
-// The simulated measurement as a native MJPEG recording: what a UVC camera sends.
-std::int64_t write_mjpeg_recording(const fs::path& path, const gyrod::sim::SimulationParams& params, int quality) {
-  gyrod::sim::MeasurementSimulator simulator(params);
-  gyrod::capture::recording::Writer writer(path, {{"bench", "simulated gyro measurement, MJPEG"}}, 0.0);
-  gyrod::capture::MjpegEncoder encoder(quality, false);
-  cv::Mat image;
-  gyrod::capture::RawBuffer raw;
-  raw.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
-  while (const auto frame = simulator.next()) {
-    simulator.render(*frame, image);
-    raw.format =
-        gyrod::capture::packed_format(gyrod::capture::PixelFormat::mjpeg, static_cast<std::uint32_t>(image.cols),
-                                      static_cast<std::uint32_t>(image.rows));
-    raw.bytes = encoder.encode(image.data, image.cols, static_cast<int>(image.step[0]), image.rows);
-    raw.sequence = frame->sequence;
-    raw.device_sequence = static_cast<std::uint32_t>(frame->sequence);
-    raw.timestamp_us = std::llround(frame->t_s * 1e6);
-    raw.driver_timestamp_sec = raw.timestamp_us / 1000000;
-    raw.driver_timestamp_usec = raw.timestamp_us % 1000000;
-    writer.append(raw);
-  }
-  return writer.frames_written();
 }
 
 enum class Case { grey, mjpeg_band, mjpeg_full };
@@ -111,11 +85,7 @@ Figure run_case(Case which, double window_s) {
   const auto frames_total = static_cast<std::int64_t>((window_s + kWarmUp_s + 7.0) * 25.0);
   const auto params = bench_simulation(frames_total);
   const auto recording = dir.path() / "gyro.gyrodrec";
-  if (which == Case::grey) {
-    write_sim_recording(recording, params);
-  } else {
-    write_mjpeg_recording(recording, params, 95);
-  }
+  write_sim_recording(recording, params, which == Case::grey ? std::nullopt : std::optional<int>(95));
   const auto config = write_config(dir.path(), params.scene,
                                    "[source]\nuri = \"replay:" + recording.string() + "\"\nspeed = \"realtime\"\n");
   const int cpu = static_cast<int>(std::thread::hardware_concurrency()) - 1;
