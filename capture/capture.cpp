@@ -329,6 +329,10 @@ void Capture::handle_buffer(const v4l2_buffer& buffer) {
     requeue(index);
     return;
   }
+  if (delivering_stopped_.load()) {
+    requeue(index);
+    return;
+  }
   const int count = static_cast<int>(buffers.size());
   const int reserve = std::min(static_cast<int>(settings_.tuning.reserve_buffers), count - 1);  // lend at least one
   if (settings_.overflow == OverflowPolicy::drop_newest && buffers.outstanding() + reserve >= count) {

@@ -101,6 +101,11 @@ class Capture {
   /// Stops the thread and closes the device; idempotent.
   void stop();
 
+  /// Any thread. Processing has finished (shutdown): the frames that still come until
+  /// stop() are given back to the driver at once, neither delivered nor counted as drops,
+  /// so that a clean stop reports no loss it did not have.
+  void stop_delivering() { delivering_stopped_.store(true); }
+
   /// Processing thread only. Releases `frame` (if valid), then waits up to `timeout`
   /// for the next good frame. `ended` once a replay has delivered its last frame.
   PopResult pop(Frame& frame, std::chrono::milliseconds timeout);
@@ -160,6 +165,7 @@ class Capture {
   // plus the wake and the end: set by the capture thread on push, cleared by pop().
   std::atomic<bool> wake_queued_{false};
   std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> delivering_stopped_{false};
   std::atomic<CaptureState> state_{CaptureState::opening};
   std::atomic<std::uint64_t> loops_{0};
 

@@ -265,6 +265,7 @@ int Daemon::run_threads(int signal_fd) {
   notifier_.notify("STOPPING=1");
   loop.request_stop();
   processing.join();
+  pipeline_->processing_finished();  // the frames until the capture stops are not losses
   pipeline_->stop();
   if (server) {
     server->request_stop();

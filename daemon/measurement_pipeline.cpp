@@ -129,6 +129,10 @@ void MeasurementPipeline::start(Heartbeat& heartbeat) {
   if (!band_decode_) log::info("GYROD_MJPEG_DECODE=full: MJPEG frames are decoded whole, not only the readout's rows");
 }
 
+void MeasurementPipeline::processing_finished() {
+  if (capture_) capture_->stop_delivering();
+}
+
 void MeasurementPipeline::stop() {
   if (capture_) {
     capture_->stop();

@@ -47,6 +47,7 @@ class MeasurementPipeline final : public Pipeline {
   [[nodiscard]] SourceState source_state() const override;
   [[nodiscard]] std::string describe_source() const override;
   void stop() override;
+  void processing_finished() override;
   bool set_frame_tap(FrameTap* tap) override;
   [[nodiscard]] nlohmann::json capture_metadata() const override;
   [[nodiscard]] std::optional<std::int64_t> source_frames_lost() const override;

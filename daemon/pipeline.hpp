@@ -84,6 +84,9 @@ class Pipeline {
   [[nodiscard]] virtual std::string describe_source() const = 0;
   /// Stops capturing and joins the pipeline's threads.
   virtual void stop() = 0;
+  /// Processing has finished (shutdown): what the source still delivers until stop() is
+  /// discarded on purpose, not counted as lost.
+  virtual void processing_finished() {}
 
   /// Hands every frame's raw buffer to `tap` in next(), before the buffer goes back
   /// (recordings, snapshots); nullptr: none. False if this pipeline has no raw frames.

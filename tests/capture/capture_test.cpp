@@ -390,6 +390,25 @@ TEST(Capture, ASlowConsumerGetsDropsCountedAndHonestTimestamps) {
   EXPECT_LE(c.delivered + c.lost, 60);
 }
 
+// At shutdown processing ends before the capture: the frames in between are given back,
+// not counted as drops (ASlowConsumerGetsDropsCountedAndHonestTimestamps: the same rig
+// with a consumer that stops taking frames does count them).
+TEST(Capture, FramesAfterProcessingFinishedAreNotCountedAsDrops) {
+  Rig s;
+  s.frames = 60;
+  s.fps = 200.0;
+  s.device.pacing = Pacing::realtime();
+  s.settings.overflow = OverflowPolicy::drop_newest;
+  s.settings.camera.buffer_count = 4;
+  auto fc = start(s);
+  fc.capture->stop_delivering();
+  // 60 frames at 200 fps: the replay is over after 0.3 s; nobody takes a frame.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  fc.capture->stop();
+  EXPECT_EQ(fc.capture->counters().queue_drops, 0);
+  EXPECT_EQ(fc.capture->counters().delivered, 0);
+}
+
 TEST(Capture, ADriverGrantingOnlyTwoBuffersStillDeliversUnderTheDropPolicy) {
   Rig s;
   s.frames = 30;

@@ -96,10 +96,11 @@ gyrod_add_gtest(daemon_pipeline_settings_test
   LIBS gyrod_daemon)
 
 # The shipped gyrod on a camera that moves (a knock, a drift): readings through the ticks.
+# Not labelled threads: gyrod's threads run under TSan in the replay and fault tests
+# already; this one checks the readout, and took 163 s of the TSan stage for it.
 gyrod_add_gtest(daemon_camera_motion_e2e_test
   SOURCES camera_motion_e2e_test.cpp
-  LIBS gyrod_daemon_test_support
-  LABELS threads)
+  LIBS gyrod_daemon_test_support)
 add_dependencies(daemon_camera_motion_e2e_test gyrod)
 target_compile_definitions(daemon_camera_motion_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
 

@@ -345,6 +345,27 @@ TEST_F(PipelineFaults, SigtermEndsCleanlyWithTheLedsInTheirExitState) {
   EXPECT_EQ(last_line(leds), "heartbeat=0 pointer=0 converged=0 fault=0");
 }
 
+// A clean stop is not a problem: no warning, unless frames were really lost while
+// measuring (a loaded machine; the SUMMARY says so). The frames that come after the
+// processing thread finished and before capture stopped are discarded on purpose, not
+// warned about as drops (Capture::stop_delivering; capture_test has the exact check).
+TEST_F(PipelineFaults, ACleanStopWarnsOfNothing) {
+  const std::string config = write_config("speed = 4\n");
+  auto gyrod = spawn(kShipped, {"--config", config}, "gyrod");
+  TestClient watcher(socket_path(), 20000ms);
+  watcher.request(R"({"class":"WATCH"})", "WATCH");
+  for (int frames = 0; frames < 60; ++frames) ASSERT_TRUE(watcher.read_until("FRAME", 20000ms)) << gyrod->stderr_text();
+  ASSERT_FALSE(gyrod->wait(0ms)) << "the replay ended before SIGTERM";
+  gyrod->signal(SIGTERM);
+  const auto summary = watcher.read_until("SUMMARY", 20000ms);
+  ASSERT_TRUE(summary) << gyrod->stderr_text();
+  EXPECT_EQ(gyrod->wait(20s), 0) << gyrod->stderr_text();
+  EXPECT_THAT(gyrod->stderr_text(), HasSubstr("signal 15: stopping"));
+  if (summary->value("frames_lost", std::int64_t{0}) == 0) {
+    EXPECT_THAT(gyrod->stderr_text(), ::testing::Not(HasSubstr("warning")));
+  }
+}
+
 TEST_F(PipelineFaults, ABadDrillIsRefusedAtStartNamingTheKey) {
   const std::string config = write_config("faults = \"unplug@soon\"\n");
   auto gyrod = spawn(kShipped, {"--config", config, "--stdout"}, "gyrod");
