@@ -24,6 +24,12 @@ void FitFeed::reset(core::fit::IncrementalFitter& fitter) {
 bool FitFeed::add(const core::readout::PointerReadout& readout, const core::readout::PointerReading& reading,
                   double t_s, core::fit::IncrementalFitter& fitter) {
   if (!reading.ok() || !std::isfinite(reading.position_incr)) return false;
+  // Not through the first frame's map: one frame's tick noise is a common error of every
+  // reading made through it (a spurious roll, extrapolated to the pointer rows, put 25
+  // readings 2.5e-3 incr off and the tape zero's omega 7 sigma off), and the refined map
+  // that follows brings its own error field, not that one. The map is refined within
+  // the first `reference_frames` frames (1 s at 25 fps).
+  if (readout.scale_provisional()) return false;
   const double sigma_incr =
       std::isfinite(reading.sigma_incr) ? reading.sigma_incr : std::numeric_limits<double>::quiet_NaN();
   fitter.add_sample(t_s, reading.position_incr, sigma_incr);

@@ -22,7 +22,8 @@ class FitFeed {
  public:
   /// A new measurement (the fitter is new too): the systematic part starts at 0.
   void reset(core::fit::IncrementalFitter& fitter);
-  /// Adds `reading` at `t_s` if it has a position; false if it has none.
+  /// Adds `reading` at `t_s` if it has a position read through a final (not the first
+  /// frame's provisional) scale map; false if not.
   bool add(const core::readout::PointerReadout& readout, const core::readout::PointerReading& reading, double t_s,
            core::fit::IncrementalFitter& fitter);
 

@@ -276,6 +276,12 @@ void MeasurementPipeline::report_wrong_size(const cv::Mat& grey) {
 void MeasurementPipeline::fill_fit(FrameRecord& record) const {
   record.fit = to_fit_fields(fitter_->estimate());
   record.curve = fit_curve_of(fitter_->estimate());
+  if (readout_.scale_provisional()) {
+    // FitFeed holds the readings back meanwhile (fit_feed.cpp says why): say so.
+    record.fit.state_reason.assign(
+        "acquiring: the tick scale's reference is averaged over the measurement's first frames; the fit starts "
+        "when it is ready");
+  }
 }
 
 void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {

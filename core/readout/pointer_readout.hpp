@@ -74,6 +74,9 @@ class PointerReadout {
   /// ticks. Empty in linear mode or while the tick scale is not ready. Costs a few
   /// hundred inversions of the map: call it when scale_generation() changes.
   [[nodiscard]] fit::SystematicField scale_error_field() const;
+  /// True while positions convert through the first frame's provisional tick map
+  /// (TickScale::provisional): good for the live display, not for the fit.
+  [[nodiscard]] bool scale_provisional() const { return ticks_convert() && tick_scale_.provisional(); }
   /// Changes whenever the tick map is rebuilt (its field changes with it).
   [[nodiscard]] int scale_generation() const { return tick_scale_.map_generation(); }
 

@@ -73,6 +73,10 @@ class TickScale {
 
   [[nodiscard]] TickScaleState state() const { return state_; }
   [[nodiscard]] bool ready() const { return state_ == TickScaleState::ready && shift_valid_; }
+  /// The map is the measurement's first frame's, to be replaced by the refined one once
+  /// `reference_frames` frames are averaged: its error is common to every reading made
+  /// through it, and the refined map's error patterns do not describe it.
+  [[nodiscard]] bool provisional() const { return refining_; }
   /// Why the scale is not ready (empty when it is).
   [[nodiscard]] std::string_view reason() const;
 

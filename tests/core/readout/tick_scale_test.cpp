@@ -53,6 +53,8 @@ TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
     EXPECT_LT(r.sigma_incr, 0.01 / scene.scale.px_per_incr);
     EXPECT_NEAR(r.camera_shift_px, 0.0, 0.01);
     EXPECT_TRUE(r.scale_sigma_incr >= 0.0 && r.scale_sigma_incr < 1e-4) << r.scale_sigma_incr;
+    // Provisional (not for the fit: daemon/fit_feed.cpp) until the averaged reference replaces the first frame's.
+    EXPECT_EQ(run.readout.scale_provisional(), i < reference - 1) << i;
   }
   EXPECT_EQ(run.readout.tick_scale().state(), TickScaleState::ready);
   EXPECT_EQ(run.readout.tick_scale().geometry_fit().model, GeometryModel::linear);
