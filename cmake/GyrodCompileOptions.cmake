@@ -36,6 +36,34 @@ if(GYROD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# The optimisation level of code that only steers: test bodies, command-line glue.
+# Compile time, not run time, is CI's cost: a GoogleTest file with CLI11 takes 25 s at
+# -O1 under ASan+UBSan and 10 s at -O0, 16 s at -O3 and 10 s at -O1 in Release. Sanitized
+# builds: -O0 (the instrumentation checks as much). Release: -O1 for test bodies only;
+# what ships keeps the build type's level. The libraries the code calls (core, sim,
+# capture, daemon) keep theirs, so their hot loops run as fast as before.
+# Test bodies that run numerics inline (Eigen, OpenCV templates in core/ headers:
+# tests/core, tests/sim, tests/codec) keep the build's level: they set
+# GYROD_TEST_BODIES_RUN_NUMERICS in their directory.
+if(GYROD_SANITIZE)
+  set(GYROD_GLUE_OPTIMIZATION -O0)
+  set(GYROD_TEST_BODY_OPTIMIZATION -O0)
+elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(GYROD_GLUE_OPTIMIZATION "")
+  set(GYROD_TEST_BODY_OPTIMIZATION -O1)
+else()
+  set(GYROD_GLUE_OPTIMIZATION "")
+  set(GYROD_TEST_BODY_OPTIMIZATION "")
+endif()
+
+# gyrod_glue_target(<target>): compiled at the glue level (after the build type's flags,
+# so it wins).
+function(gyrod_glue_target target)
+  if(GYROD_GLUE_OPTIMIZATION)
+    target_compile_options(${target} PRIVATE ${GYROD_GLUE_OPTIMIZATION})
+  endif()
+endfunction()
+
 # gyrod_target_defaults(<target>): the project's warning set and include root.
 function(gyrod_target_defaults target)
   target_link_libraries(${target} PRIVATE gyrod_compile_options)

@@ -1,4 +1,7 @@
 # tests for gyrod_codec: each decoder against OpenCV's imgcodecs as the reference
+# Test bodies here run Eigen/OpenCV numerics inline: the build type's optimisation
+# (cmake/GyrodCompileOptions.cmake).
+set(GYROD_TEST_BODIES_RUN_NUMERICS ON)
 gyrod_add_gtest(codec_test
   SOURCES codec_test.cpp
   LIBS gyrod_codec ext::opencv_imgcodecs ext::opencv_imgproc)

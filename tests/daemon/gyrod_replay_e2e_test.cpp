@@ -21,6 +21,7 @@
 #include "tests/daemon/simulated_replay.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
+#include "tests/support/thread_sanitizer.hpp"
 
 namespace gyrod::daemon {
 namespace {
@@ -136,6 +137,7 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
 // whose mean is off by more than 5 sigma. Read here through the linear scale, so that the
 // step reaches the fit (the ticks' correction: camera_motion_e2e_test.cpp).
 TEST_F(ShippedGyrod, ACameraKnockIsAnEventAndTheFitTurnsSuspect) {
+  GYROD_SKIP_UNDER_TSAN("1875 frames for the fit's verdict on a knock (80 s); the replay above runs gyrod's threads");
   constexpr double kKnockS = 110.0;
   sim::SimulationParams params;
   sim::apply_signal_preset(params, "tape-zero");

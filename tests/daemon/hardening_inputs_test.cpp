@@ -26,6 +26,7 @@
 #include "tests/daemon/simulated_replay.hpp"
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
+#include "tests/support/thread_sanitizer.hpp"
 
 namespace gyrod::daemon {
 namespace {
@@ -242,6 +243,7 @@ TEST_F(DamagedInputs, AnImpossibleTimeInFramesCsvIsRefusedNamingTheLine) {
 // Before: a recorded timestamp of INT64_MIN published t = -9.2e12 s; one INT64_MAX in
 // a replay left the fit "acquiring"; a 300 s jump back was accepted silently.
 TEST_F(DamagedInputs, ImpossibleAndJumpingTimestampsAreGapsNotTimes) {
+  GYROD_SKIP_UNDER_TSAN("1250 frames for the timestamps' checks (46 s)");
   const auto params = tape_zero(100.0, 12.5, 7);
   std::vector<RecordedFrame> frames = simulated_mjpeg(params);
   ASSERT_GT(frames.size(), 1000u);

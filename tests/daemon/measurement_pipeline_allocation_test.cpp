@@ -29,6 +29,7 @@
 #include "tests/daemon/temp_dir.hpp"
 #include "tests/daemon/test_client.hpp"
 #include "tests/support/counting_allocator.hpp"
+#include "tests/support/thread_sanitizer.hpp"
 
 namespace gyrod::daemon {
 namespace {
@@ -150,6 +151,9 @@ Count run(bool mjpeg) {
 class PipelineAllocations : public ::testing::TestWithParam<bool> {};
 
 TEST_P(PipelineAllocations, NoneOnTheProcessingThreadAfterWarmUp) {
+  if (GetParam()) {
+    GYROD_SKIP_UNDER_TSAN("MJPEG adds decoding, not threads, to the GREY case (25 s)");
+  }
   log::set_threshold(log::Level::warning);
   const Count c = run(GetParam());
   ASSERT_EQ(c.frames, kCounted) << "the window was not filled; the source ended early";

@@ -9,6 +9,7 @@ add_library(gyroctl_north STATIC
   north_table.cpp
 )
 gyrod_target_defaults(gyroctl_north)
+gyrod_glue_target(gyroctl_north)  # JSON in and out; the solver is gyrod_core's
 target_link_libraries(gyroctl_north PUBLIC gyrod_core nlohmann_json::nlohmann_json)
 
 # gyrod's socket client and what the socket subcommands show: also used by their tests.
@@ -32,6 +33,7 @@ add_library(gyroctl_client STATIC
   watch_view.cpp
 )
 gyrod_target_defaults(gyroctl_client)
+gyrod_glue_target(gyroctl_client)
 target_link_libraries(gyroctl_client
   PUBLIC gyrod_core gyrod_capture gyrod_daemon nlohmann_json::nlohmann_json CLI11::CLI11)
 
@@ -78,5 +80,8 @@ add_executable(gyroctl
   wait_converged_command.cpp
   watch_command.cpp
 )
+# Subcommands steer gyrod and the libraries; the report's plots (gyroctl_report) compute and keep
+# the build's level.
+gyrod_glue_target(gyroctl)
 gyrod_target_defaults(gyroctl)
 target_link_libraries(gyroctl PRIVATE gyroctl_north gyroctl_client gyroctl_report CLI11::CLI11)
