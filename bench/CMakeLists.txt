@@ -1,4 +1,4 @@
-# Benchmarks print the figures the issues ask for; scripts/run-bench runs them all.
+# Benchmarks print their figures next to their targets; scripts/run-bench runs them all.
 # Each area has its own folder; executables are named bench_<area>_<what>.
 add_subdirectory(sim)
 add_subdirectory(readout)

@@ -1,4 +1,4 @@
-# benchmarks for capture: each prints the figures issue 6 asks for.
+# benchmarks for capture: each prints its figures next to the capture targets.
 add_library(gyrod_capture_bench_support STATIC bench_support.cpp)
 gyrod_target_defaults(gyrod_capture_bench_support)
 target_link_libraries(gyrod_capture_bench_support PUBLIC gyrod_capture gyrod_sim)

@@ -1,4 +1,4 @@
-// Capture thread CPU at 25 fps (issue 6 target: <= 1 % of one core), measured with the
+// Capture thread CPU at 25 fps (target: <= 1 % of one core), measured with the
 // thread's own CPU clock (pthread_getcpuclockid / CLOCK_THREAD_CPUTIME_ID) while a fake
 // V4L2 device delivers 640x480 frames paced in real time and a consumer takes them.
 // The fake's driver thread (the "kernel" side) is not counted, as on the box.

@@ -1,7 +1,7 @@
-// MJPEG 640x480 to 8-bit grey (issue 6 target: <= 0.5 ms median), timed per frame on
+// MJPEG 640x480 to 8-bit grey (target: <= 0.5 ms median), timed per frame on
 // UVC-style MJPEG (YCbCr 4:2:2, no Huffman tables) of the simulator's hard (and clean) scene, with
 // the decoder the processing thread uses. A full colour decode is shown for comparison.
-// Band decode (issue 15 target: <= 0.25 ms median at q95): only the rows the pointer
+// Band decode (target: <= 0.25 ms median at q95): only the rows the pointer
 // readout reads (capture::readout_rows: pointer rows and the tick rows it found in a
 // first, full frame), as the daemon decodes every frame after a measurement's first.
 //   bench_capture_mjpeg_decode [frames]   (default 3000)

@@ -1,4 +1,4 @@
-// Replay speed with `max` pacing (issue 6 target: >= 3000 fps for GREY): a native
+// Replay speed with `max` pacing (target: >= 3000 fps for GREY): a native
 // 640x480 GREY recording replayed through the fake V4L2 device and the whole capture
 // path (checks, queue, grey view, buffer return), frames counted by the consumer.
 // Also shown: a PGM image-sequence directory, and the capture path alone (frames from

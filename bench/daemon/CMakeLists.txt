@@ -1,10 +1,10 @@
-# Benchmarks for the daemon (issue 7): publish cost, fan-out, latency, allocations.
+# Benchmarks for the daemon: publish cost, fan-out, latency, allocations.
 # The counting allocator (tests/support) replaces its operator new: allocations per op.
 add_executable(bench_daemon_publish publish_bench.cpp)
 gyrod_target_defaults(bench_daemon_publish)
 target_link_libraries(bench_daemon_publish PRIVATE gyrod_daemon gyrod_counting_allocator benchmark::benchmark)
 
-# End to end (issue 7's targets): the shipped gyrod as a child process, or the daemon's
+# End to end (the daemon's targets): the shipped gyrod as a child process, or the daemon's
 # classes in-process, on native recordings of simulated measurements; RECORD's cost and drops (record).
 add_library(gyrod_daemon_bench_support STATIC daemon_bench_support.cpp)
 gyrod_target_defaults(gyrod_daemon_bench_support)

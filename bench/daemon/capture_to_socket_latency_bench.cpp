@@ -1,4 +1,4 @@
-// bench_daemon_capture_to_socket_latency: issue 7's "capture-to-socket latency p99
+// bench_daemon_capture_to_socket_latency: the target "capture-to-socket latency p99
 // <= 5 ms at 25 fps". The daemon's own classes in-process, as gyrod_main wires them:
 // Daemon (processing loop, socket server, journal) around the MeasurementPipeline
 // (fake V4L2 device -> capture thread -> readout -> fitter), and a client on the real

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the end-to-end daemon benchmarks (issue 7's targets): simulated
+// Shared by the end-to-end daemon benchmarks (the daemon's targets): simulated
 // measurements written as native recordings, configs for them, the shipped gyrod as a
 // child process with its CPU time and memory read from /proc, and a raw socket client.
 

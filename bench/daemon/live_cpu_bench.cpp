@@ -1,5 +1,5 @@
-// bench_daemon_live_cpu: issue 7's "<= 2 % of one core at live 25 fps" (GREY) and
-// issue 15's "<= 1 % of one core at 25 fps MJPEG". The shipped gyrod as the service
+// bench_daemon_live_cpu: the targets "<= 2 % of one core at live 25 fps" (GREY) and
+// "<= 1 % of one core at 25 fps MJPEG". The shipped gyrod as the service
 // runs (socket, journal, one WATCH client reading every frame), pinned to one core,
 // replaying a native 640x480 recording of a simulated gyro measurement with real-time
 // pacing: 25 fps through the fake V4L2 device, the capture thread, the decode, the

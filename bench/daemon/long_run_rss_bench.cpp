@@ -1,4 +1,4 @@
-// bench_daemon_long_run_rss: issue 7's "RSS <= 64 MiB after a simulated 2-hour
+// bench_daemon_long_run_rss: the target "RSS <= 64 MiB after a simulated 2-hour
 // measurement". The shipped gyrod as the service runs it (socket with one WATCH client
 // reading every frame, journal on) on the `sim` source: 7200 s of the gyro set at
 // 25 fps = 180,000 frames, paced `max`; the fitter is sized for 2 h (its default,

@@ -1,4 +1,4 @@
-// bench_daemon_publish: what publishing a frame costs (issue 7's targets).
+// bench_daemon_publish: what publishing a frame costs (against the daemon's targets).
 //   1. Google Benchmark micro figures: FRAME serialisation, the processing thread's
 //      handoff push, the --stdout stream, with heap allocations per frame.
 //   2. A harness with real Unix-socket clients: per-frame fan-out cost of the socket

@@ -1,4 +1,4 @@
-// bench_daemon_replay_max: issue 7's "replay `max` >= 1500 fps end to end for 640x480
+// bench_daemon_replay_max: the target "replay `max` >= 1500 fps end to end for 640x480
 // GREY recordings". The shipped gyrod, exactly as the acceptance checks call it:
 //   gyrod --config FILE --replay REC --speed max --stdout
 // on a native GREY 640x480 recording of a simulated gyro measurement (rendered first,

@@ -1,4 +1,4 @@
-// Monte Carlo of the oscillation fitter (issue 4) on simulated series of the paper's gyro
+// Monte Carlo of the oscillation fitter on simulated series of the paper's gyro
 // set (Table 2): bias, scatter against the Cramer-Rao bound, calibration of the reported
 // sigma, honesty of the running sigma_b during the first periods, and the time until the
 // running mean stays within +-1e-3 incr (with and without priors), and the false alarms

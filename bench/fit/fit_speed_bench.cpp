@@ -1,4 +1,4 @@
-// Speed and memory of the incremental fitter (issue 4): per-frame update time around
+// Speed and memory of the incremental fitter: per-frame update time around
 // 180,000 samples (2 h at 25 fps), memory per sample, heap allocations per frame after
 // warm-up, and the cost of the end-of-measurement summary. Run pinned to one core:
 //   taskset -c 1 build/release/bench/fit/bench_fit_speed [--hours 2] [--kind gyro]

@@ -1,4 +1,4 @@
-// Monte Carlo of the tracking readings fit (issue 12, core/fit/readings_fit.hpp): w1K
+// Monte Carlo of the tracking readings fit (core/fit/readings_fit.hpp): w1K
 // and the tracking mean N from a few irregular total-station readings, against the
 // simulated truth. For each set-up of readings (how many, over how much of a swing) it
 // prints how often the fit determines the swing, and for w1K and N the bias in sigma

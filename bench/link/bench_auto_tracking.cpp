@@ -1,4 +1,4 @@
-// Issue 17's automatic-tracking targets, printed: the closed loop in simulation.
+// The automatic-tracking targets, printed: the closed loop in simulation.
 //
 //   physical gyro (sim/physical_gyro: the paper's (4)-(5), the alidade as input)
 //     -> camera at 25 Hz (the true pointer at each frame's moment + readout noise,

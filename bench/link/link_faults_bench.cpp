@@ -1,4 +1,4 @@
-// Issue 17's link targets, printed: N requests (10,000 by default) to the simulated
+// The link's targets, printed: N requests (10,000 by default) to the simulated
 // total station on a real pty with injected faults (timeouts, garbage, busy, errors,
 // late replies, warnings, an unplug every 2,500 requests): no call hangs (each ends
 // within its bound), every failed call names its fault, the client is back within 2 s

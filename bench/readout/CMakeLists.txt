@@ -1,4 +1,4 @@
-# Readout benchmarks (issue 3): accuracy against the simulator's truth, and speed.
+# Readout benchmarks: accuracy against the simulator's truth, and speed.
 add_library(gyrod_bench_readout STATIC paper_baseline.cpp sim_scene_truth.cpp)
 gyrod_target_defaults(gyrod_bench_readout)
 target_link_libraries(gyrod_bench_readout PUBLIC gyrod_core gyrod_sim ext::opencv_imgproc Eigen3::Eigen)

@@ -1,4 +1,4 @@
-// Readout accuracy on the simulator's ground truth (issue 3): RMS error, Cramér–Rao
+// Readout accuracy on the simulator's ground truth: RMS error, Cramér–Rao
 // bound, peak locking and failures, for the clean and the hard scene, the paper's
 // method side by side.
 //   bench_readout_accuracy [--frames N] [--stride S] [--seed K]

@@ -1,6 +1,6 @@
-// Simulator speed (issue 2): frames rendered per second on one core, 640x480 and
+// Simulator speed: frames rendered per second on one core, 640x480 and
 // 1280x720, clean and hard scenes. Target: >= 500 frames/s at 640x480 (clean).
-// Issue 11's field scenes: a bar pointer, distortion with an eyepiece and roll (warped,
+// Also the field scenes: a bar pointer, distortion with an eyepiece and roll (warped,
 // still camera), and distortion with drift (the scale layer rebuilt every frame).
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-# Issue 11's targets on simulated field scenes (camera step and drift, distortion and an
+# The trust targets on simulated field scenes (camera step and drift, distortion and an
 # eyepiece, JPEG, graduation error, pointer shapes): gyrod's readout and fit as the
 # daemon chains them, configured as a surveyor would.
 add_executable(bench_trust_scenes bench_trust_scenes.cpp)

@@ -1,9 +1,9 @@
-// Issue 11's targets on simulated field scenes: is the final mean right and its sigma
+// The trust targets on simulated field scenes: is the final mean right and its sigma
 // honest when the camera moves, the optics distort, JPEG and flicker intrude, the
 // graduation is irregular or the pointer is not a Gaussian line?
 //
 // For every scene and signal (Table 2 gyro set 900 s, tape-zero set 300 s) and every
-// seed (which draws the scene's random parameters within the issue's ranges), frames are
+// seed (which draws the scene's random parameters within the specified ranges), frames are
 // rendered by the simulator and run through gyrod's chain exactly as the daemon runs it
 // per frame (run_chain_frame below: PointerReadout::process, then the fitter's
 // add_sample with the reading; final_summary at the end), configured as a surveyor
@@ -65,7 +65,7 @@ using gyrod::core::readout::PointerReadout;
 using gyrod::sim::SimulationParams;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kMeanTolIncr = 2e-4;   // issue 11: final |mean error| <= 2e-4 incr ...
+constexpr double kMeanTolIncr = 2e-4;   // target: final |mean error| <= 2e-4 incr ...
 constexpr double kZTol = 3.0;           // ... and |z| <= 3
 constexpr double kConvergedZ = 5.0;     // no frame `converged` with |z| > 5
 constexpr double kBandIncr = 1e-3;      // time until the running mean stays within +-1e-3
@@ -107,7 +107,7 @@ Chain make_chain(const gyrod::core::readout::ScaleConfig& scale, const gyrod::si
 // ONE frame through gyrod's chain, as daemon/measurement_pipeline.cpp runs it (fill_reading,
 // then next()): the readout, then the fit through daemon::FitFeed, as gyrod feeds it.
 // This is the function to update when the readout or the fit change what they take or
-// give (issue 11: the tick-referenced scale, the fit's self-checks). At the end of a
+// give (as they did for the tick-referenced scale and the fit's self-checks). At the end of a
 // measurement gyrod calls chain.fitter.final_summary().
 void run_chain_frame(Chain& chain, const cv::Mat& frame, double t_s) {
   chain.readout.process(frame, chain.reading);
