@@ -1,4 +1,4 @@
-# gyrod_config: the TOML configuration (issue 7). -> core
+# gyrod_config: the TOML configuration. -> core
 add_library(gyrod_config STATIC
   config.cpp
   config_loader.cpp

@@ -76,7 +76,7 @@ struct PointerConfig {
   using Polarity = core::readout::Polarity;
   std::array<int, 2> rows{240, 330};  ///< half-open image-row range [y0, y1) holding the pointer
   Polarity polarity = Polarity::dark;
-  // Optional readout tuning (issue 3, docs/readout.md).
+  // Optional readout tuning (docs/readout.md).
   int tracking_half_width_px = 12;    ///< half width of the search window around the last position
   double min_contrast_dn = 10.0;      ///< a pointer shallower than this is "no pointer"
   std::string tick_masking = "auto";  ///< "auto" | "on" | "off": leave tick columns out of the profile fit
@@ -182,7 +182,7 @@ struct SiteConfig {
   bool operator==(const SiteConfig&) const = default;
 };
 
-/// The total station on a serial port (issue 17, docs/total-station.md): gyrod reads
+/// The total station on a serial port (docs/total-station.md): gyrod reads
 /// alpha_s at START/STOP, z for `gyroctl target` and the circle during tracking runs.
 struct TotalStationConfig {
   bool enabled = false;                 ///< off by default: gyrod does not touch a serial port it was not given

@@ -6,6 +6,6 @@ add_library(gyrod_core STATIC
 gyrod_target_defaults(gyrod_core)
 target_link_libraries(gyrod_core PUBLIC ext::opencv_core ext::opencv_imgproc Eigen3::Eigen)
 
-add_subdirectory(readout)  # pointer readout (issue 3)
-add_subdirectory(fit)      # oscillation fitter (issue 4)
-add_subdirectory(north)    # calibration constants, north, azimuth (issue 5)
+add_subdirectory(readout)  # pointer readout
+add_subdirectory(fit)      # oscillation fitter
+add_subdirectory(north)    # calibration constants, north, azimuth

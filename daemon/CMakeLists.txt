@@ -1,4 +1,4 @@
-# gyrod_daemon: pipeline seam, socket server, LEDs, journal, systemd glue (issue 7). -> all
+# gyrod_daemon: pipeline seam, socket server, LEDs, journal, systemd glue. -> all
 add_library(gyrod_daemon STATIC
   daemon.cpp
   daemon_stats.cpp

@@ -37,7 +37,7 @@ struct MeasurementAnnotated {
   ClientId requester = 0;
   std::string tag;
 };
-/// The fit says something once (issue 11): to every watcher, never dropped.
+/// The fit says something once: to every watcher, never dropped.
 struct FitEventPublished {
   FitEventRecord event;
 };

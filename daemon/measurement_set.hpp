@@ -1,6 +1,6 @@
 #pragma once
 // The export of a field set-up's results as the measurement-set file `gyroctl north
-// FILE.json` reads (issues 5 and 12): every quantity {"value": x, "sigma": s}. Which
+// FILE.json` reads: every quantity {"value": x, "sigma": s}. Which
 // result feeds which quantity (docs/protocol.md, EXPORT):
 //   t_m, w1t            mean and omega of the tape-zero measurement
 //   u1, alpha_s1        mean and alpha_s of the gyro measurement at the first setting

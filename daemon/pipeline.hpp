@@ -53,7 +53,7 @@ struct PipelineFrame {
   FrameRecord record;
   std::int64_t source_frames_lost = 0;  ///< lost by the source since start(): gaps, error buffers, queue drops
   /// Set on the frame at which the fit has something to say once (a run of rejected
-  /// frames, the state turning suspect: issue 11); `measurement` is the daemon's to fill.
+  /// frames, the state turning suspect); `measurement` is the daemon's to fill.
   std::optional<FitEventRecord> fit_event;
 };
 

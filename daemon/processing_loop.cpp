@@ -207,7 +207,7 @@ void ProcessingLoop::on_frame(PipelineFrame& frame) {
 }
 
 void ProcessingLoop::publish_fit_event(FitEventRecord& event, const MeasurementId& id) {
-  // Never silence (issue 11): on the socket, in the journal and in the log.
+  // Never silence: on the socket, in the journal and in the log.
   event.measurement = id;
   publisher_.fit_event(event);
   if (journal_ != nullptr) journal_->fit_event(event);

@@ -24,8 +24,8 @@ namespace gyrod::daemon {
 
 using config::MeasurementKind;
 
-/// The fitter's state (issue 4); idle: no measurement is running; suspect: a check of the
-/// fit against the data failed (issue 11), never converged while it holds.
+/// The fitter's state; idle: no measurement is running; suspect: a check of the
+/// fit against the data failed, never converged while it holds.
 enum class FitState { idle, acquiring, estimating, converged, suspect };
 [[nodiscard]] const char* to_string(FitState state);
 [[nodiscard]] std::optional<FitState> fit_state_from(std::string_view name);
@@ -105,7 +105,7 @@ struct FrameRecord {
 };
 static_assert(std::is_trivially_copyable_v<FrameRecord>, "FrameRecord travels through the handoff by copy");
 
-/// Something the fit says once, at one frame (issue 11): the EVENT record.
+/// Something the fit says once, at one frame: the EVENT record.
 struct FitEventRecord {
   MeasurementId measurement;      ///< [measurement]
   std::int64_t seq = 0;           ///< [seq] the frame at which it was seen

@@ -1,5 +1,5 @@
 #pragma once
-// The total station's thread (issue 17, docs/total-station.md): it owns the GeoCOM link
+// The total station's thread (docs/total-station.md): it owns the GeoCOM link
 // (link/), keeps it connected as the capture keeps its camera (reopened by name with a
 // backoff after an unplug), and takes the readings the processing thread asks for:
 // alpha_s at START and at STOP of a gyro measurement (several readings averaged), z for

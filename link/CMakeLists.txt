@@ -1,4 +1,4 @@
-# gyrod_link: the total station on a serial port (issue 17): the serial seam, GeoCOM,
+# gyrod_link, the total station on a serial port: the serial seam, GeoCOM,
 # the client, the simulated total station on a pty. -> core (angles), capture (logging,
 # UniqueFd, thread names)
 add_library(gyrod_link STATIC
@@ -18,7 +18,7 @@ add_library(gyrod_link STATIC
   # readings at one setting
   setting_average.cpp
   simulated_station.cpp
-  # automatic tracking: the control loop (pure; issue 17's moonshot)
+  # automatic tracking: the control loop (pure; the link's stretch goal, simulated only)
   tracking_controller.cpp
 )
 gyrod_target_defaults(gyrod_link)

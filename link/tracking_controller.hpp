@@ -1,5 +1,5 @@
 #pragma once
-// Automatic tracking ("Nachfuehren", the paper's (19)-(22); issue 17's moonshot): turn a
+// Automatic tracking ("Nachfuehren", the paper's (19)-(22); a stretch goal): turn a
 // motorised alidade with velocity commands so that the gyro scale's zero stays on the
 // pointer. Pure computation: time is the caller's (seconds on one host axis), no threads,
 // no clocks, no I/O; the caller sends each command over GeoCOM (MOT_SetVelocity) and

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Independent reference for gyrod's oscillation fitter (issue 4).
+"""Independent reference for gyrod's oscillation fitter.
 
 Runs the C++ helper `fit_scipy_export`, which simulates reference series and fits them
 with the C++ batch fit and the incremental fitter, then fits the same series with SciPy's

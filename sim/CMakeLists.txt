@@ -9,8 +9,8 @@ add_library(gyrod_sim STATIC
   display_renderer_warped.cpp
   measurement_simulator.cpp
   params_json.cpp
-  set_up.cpp  # a consistent set-up from one instrument (issue 12)
-  physical_gyro.cpp  # the paper's (4)-(5) integrated, the alidade as input (issue 17)
+  set_up.cpp  # a consistent set-up from one instrument
+  physical_gyro.cpp  # the paper's (4)-(5) integrated, the alidade as input
 )
 gyrod_target_defaults(gyrod_sim)
 target_link_libraries(gyrod_sim

@@ -1,5 +1,5 @@
 #pragma once
-// The physical gyro (issue 17, the moonshot): the paper's coupled equations (4)-(5)
+// The physical gyro (for automatic tracking): the paper's coupled equations (4)-(5)
 // integrated in time, with the alidade's direction (the scale zero alpha_S, read on the
 // circle) as an input, so that the simulated pointer answers a turning alidade. Divided
 // by J_Y and J_Z, with the abbreviations (9), c4T = kT / J_Z (16) and c4K = c4 - c4T

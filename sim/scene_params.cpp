@@ -22,7 +22,7 @@ void apply_scene_preset(SceneParams& scene, std::string_view name) {
     scene = SceneParams{};
   } else if (name == "hard") {
     scene = SceneParams{};
-    // Issue 3's hard scene: ticks inside the pointer rows, JPEG q75, 2 % flicker,
+    // The hard scene: ticks inside the pointer rows, JPEG q75, 2 % flicker,
     // a wider pointer and more noise.
     scene.pointer_top_px = 150;
     scene.pointer_bottom_px = 240;

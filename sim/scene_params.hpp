@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the simulated gyro display as the webcam sees it, and of a simulated
 // measurement (signal, frame timing). Every field has a sane default: the "clean"
-// scene of issue 3 (pointer sigma 1.2 px, 100 DN deep on a 200 DN ground, 2 DN read
+// scene (pointer sigma 1.2 px, 100 DN deep on a 200 DN ground, 2 DN read
 // noise) with the paper's geometry (640x480, 15.625 px/incr, i.e. 1 px = 0.064 incr).
 
 #include <cstdint>
@@ -141,7 +141,7 @@ struct SimulationParams {
 };
 
 /// Named presets: "gyro" (Table 2 gyro set), "tape-zero" (Table 2 tape-zero set);
-/// scene presets "clean" and "hard" (issue 3: ticks inside the pointer rows, JPEG
+/// scene presets "clean" and "hard" (ticks inside the pointer rows, JPEG
 /// quality 75, 2 % flicker, pointer sigma 1.5 px, noise 3 DN).
 void apply_signal_preset(SimulationParams& params, std::string_view name);
 void apply_scene_preset(SceneParams& scene, std::string_view name);

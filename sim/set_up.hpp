@@ -1,5 +1,5 @@
 #pragma once
-// A simulated set-up (`gyrosim --set-up DIR`, issue 12): tape zero, the gyro at two
+// A simulated set-up (`gyrosim --set-up DIR`): tape zero, the gyro at two
 // settings, tracking and the azimuth measurement, all from one physical instrument with a
 // true north, so that every constant and W that `gyroctl north` computes has a truth.
 //

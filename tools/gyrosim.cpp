@@ -126,7 +126,7 @@ gyrod::sim::SimulationParams build_params(const Options& o) {
   return p;
 }
 
-// The scene's field effects in words, for the summary (empty for the issue-3 scenes).
+// The scene's field effects in words, for the summary (empty for the clean and hard scenes).
 std::string field_effects(const gyrod::sim::SceneParams& s) {
   std::string out;
   char item[160];

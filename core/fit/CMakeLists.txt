@@ -1,4 +1,4 @@
-# gyrod_core: the oscillation fitter (issue 4; docs/fitter.md).
+# gyrod_core: the oscillation fitter (docs/fitter.md).
 target_sources(gyrod_core PRIVATE
   fit_config.cpp
   fit_model.cpp
@@ -20,6 +20,6 @@ target_sources(gyrod_core PRIVATE
   incremental_fitter.cpp
   synthetic_series.cpp
   cramer_rao.cpp
-  readings_fit.cpp        # w1K and the tracking mean from the circle readings (issue 12)
+  readings_fit.cpp        # w1K and the tracking mean from the circle readings
   synthetic_readings.cpp  # simulated circle readings of a tracking run
 )

@@ -140,7 +140,7 @@ void report(const SolvedFit& fit, const FitConfig& config, FitEstimate& out, con
   if (!config.omega_prior_rad_s && !(period <= config.nominal_period_s * limits.period_range_factor &&
                                      period >= config.nominal_period_s / limits.period_range_factor)) {
     if (const auto hint = kind_for_period(period, fit.span_s, config)) {
-      // The wrong kind (issue 11): say which kind the data look like.
+      // The wrong kind (kind_check.hpp): say which kind the data look like.
       std::array<char, 160> words{};
       describe(*hint, config, words.data(), words.size());
       set_criterion(out, "acquiring: %s", words.data());

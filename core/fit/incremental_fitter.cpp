@@ -135,7 +135,7 @@ SampleOutcome IncrementalFitter::add_sample(double t_s, double position_incr, do
   if (!determined_once_ && bins_ready_ &&
       (bins_.bin_s() != bin_s_at_last_kind_check_ ||
        bins_.size() >= std::max(bins_at_last_kind_check_ + 1, static_cast<int>(1.1 * bins_at_last_kind_check_)))) {
-    // The wrong kind (issue 11): what the data look like, while they fit no swing of this kind.
+    // The wrong kind (kind_check.hpp): what the data look like, while they fit no swing of this kind.
     bins_at_last_kind_check_ = bins_.size();
     bin_s_at_last_kind_check_ = bins_.bin_s();
     // A hint stays until a check finds another (a check on an arc of a slow swing may

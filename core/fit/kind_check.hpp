@@ -1,5 +1,5 @@
 #pragma once
-// The wrong kind (issue 11, item 4): a tape swing (~84 s) measured as "gyro" (~453 s),
+// The wrong kind: a tape swing (~84 s) measured as "gyro" (~453 s),
 // or a free gyro swing measured as "tracking", stays "acquiring" for the measured kind
 // however long it runs. This says which kind the data look like, so that the state's
 // reason can tell the surveyor, e.g. "period 84 s: this looks like a tape-zero swing".

@@ -1,5 +1,5 @@
 # gyrod_core: north sources are added here (target_sources(gyrod_core PRIVATE ...)).
-# Calibration constants, gyro north, azimuth and their uncertainties (issue 5).
+# Calibration constants, gyro north, azimuth and their uncertainties.
 target_sources(gyrod_core PRIVATE
   angle_gon.cpp
   north_inputs.cpp

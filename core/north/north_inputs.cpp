@@ -15,7 +15,7 @@ struct InputInfo {
   std::string_view unit;
 };
 
-// Indexed by InputId; the names are the measurement-set file's keys (issue 5).
+// Indexed by InputId; the names are the measurement-set file's keys.
 constexpr std::array<InputInfo, kInputCount> kInputs{{
     {"w1", "rad/s"},
     {"w2", "rad/s"},

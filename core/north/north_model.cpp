@@ -14,7 +14,7 @@ struct OutputInfo {
   OutputKind kind;
 };
 
-// Indexed by OutputId; the names are the `gyroctl north --json` keys (issue 5).
+// Indexed by OutputId; the names are the `gyroctl north --json` keys.
 constexpr std::array<OutputInfo, kOutputCount> kOutputs{{
     {"one_plus_kt_kk", OutputKind::value},
     {"kt_kk", OutputKind::value},

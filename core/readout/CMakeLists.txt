@@ -1,4 +1,4 @@
-# gyrod_core: the pointer readout (issue 3); docs/readout.md explains the stages.
+# gyrod_core: the pointer readout; docs/readout.md explains the stages.
 target_sources(gyrod_core PRIVATE
   readout_status.cpp
   readout_config.cpp

@@ -1,4 +1,4 @@
-# gyroctl: the surveyor's and admin's client (issues 5 and 7). main.cpp registers the
+# gyroctl: the surveyor's and admin's client. main.cpp registers the
 # subcommands (subcommands.hpp); each lives in its own <name>_command.cpp.
 
 # What `gyroctl north` reads and prints, apart from the command line: also used by its tests.
@@ -37,7 +37,7 @@ gyrod_glue_target(gyroctl_client)
 target_link_libraries(gyroctl_client
   PUBLIC gyrod_core gyrod_capture gyrod_daemon nlohmann_json::nlohmann_json CLI11::CLI11)
 
-# gyroctl report: the measurement protocol drawn with cairo (issue 13). One file per
+# gyroctl report: the measurement protocol drawn with cairo. One file per
 # responsibility: the journal's data, where it comes from, the analysis, the page
 # machinery, each plot kind, the pages of a measurement and of a set, the outputs.
 add_library(gyroctl_report STATIC

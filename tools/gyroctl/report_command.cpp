@@ -1,5 +1,5 @@
 // gyroctl report ID... -o FILE.pdf | --set SET.json: the measurement protocol to look at
-// and file (issue 13), drawn with cairo from the journal: offline from a journal
+// and file, drawn with cairo from the journal: offline from a journal
 // directory (--journal DIR: no gyrod needed) or through gyrod (the JOURNAL request).
 #include <algorithm>
 #include <chrono>

@@ -7,10 +7,10 @@
 
 namespace gyrod::tools::gyroctl {
 
-/// `gyroctl north FILE.json [--json]`: calibration constants, gyro north, W (issue 5).
+/// `gyroctl north FILE.json [--json]`: calibration constants, gyro north, W.
 void add_north_command(CLI::App& app);
 
-// Talking to gyrod over its socket (issue 7; docs/protocol.md).
+// Talking to gyrod over its socket (docs/protocol.md).
 /// `gyroctl status [--json]`: what gyrod is doing now.
 void add_status_command(CLI::App& app);
 /// `gyroctl watch [--lines]`: the live view of the measurement.
@@ -35,7 +35,7 @@ void add_evaluate_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 /// `gyroctl calibrate-scale [IMAGE | --live]`: proposes the [scale] config.
 void add_calibrate_scale_command(CLI::App& app);
-/// `gyroctl report ID... -o FILE.pdf | --set SET.json`: the measurement protocol (issue 13).
+/// `gyroctl report ID... -o FILE.pdf | --set SET.json`: the measurement protocol.
 void add_report_command(CLI::App& app);
 /// `gyroctl wait-converged [--timeout S]`: exit 0 when the running measurement converged.
 void add_wait_converged_command(CLI::App& app);

@@ -161,7 +161,7 @@ std::vector<std::string> render_watch_screen(const WatchModel& m, const ScreenSt
   } else {
     lines.push_back(painted(words, kBold, style));
   }
-  // Why, when the state alone does not say it (issue 11: a failed check, the wrong kind).
+  // Why, when the state alone does not say it (a failed check, the wrong kind).
   if ((state == "suspect" || state == "acquiring") && f.contains("state_reason")) {
     add("  why: " + text(f, "state_reason"));
   }
