@@ -64,7 +64,7 @@ TEST(SequenceTracker, AReopenIsBridgedByTimeAndTheMeasuredInterval) {
   EXPECT_EQ(other_clock.missing, 0);
 }
 
-// Issue 16: timestamps used to be taken as they came (t = 1e298 s overflowed; one
+// Hardening: timestamps used to be taken as they came (t = 1e298 s overflowed; one
 // INT64_MAX spoilt a fit; a 300 s step back was accepted silently).
 TEST(TimestampGuard, ImpossibleTimesAreGapsNotTimes) {
   TimestampGuard g;

@@ -241,7 +241,7 @@ TEST(Pnm, DamagedHeadersAndRastersAreRefusedNamingTheProblem) {
   EXPECT_EQ(max_difference(cv::imdecode(pgm, cv::IMREAD_UNCHANGED), test_frame()), 0.0);
 }
 
-// Issue 16: a header decided how much memory a decoder took (a PGM of 65535 x 65535
+// Hardening: a header decided how much memory a decoder took (a PGM of 65535 x 65535
 // allocated 4 GiB before it found the raster missing). Now the size is checked first:
 // against the hard cap, and against the frame size where it is known.
 TEST(RowBands, RangesAreKeptSortedAndMergedWithinTheirCapacity) {

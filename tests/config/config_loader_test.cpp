@@ -119,7 +119,7 @@ TEST(ConfigLoader, OutOfRangeNamesFileLineColumnKeyAndFix) {
   EXPECT_THAT(e, HasSubstr("pixels per scale increment"));
 }
 
-// Issue 16: --check-config accepted values gyrod then refused at start without file or
+// Hardening: --check-config accepted values gyrod then refused at start without file or
 // line; tracking_half_width_px 201..10000 was refused naming a key that does not exist.
 // The loader now applies the readout's own checks to the readout's own mapping.
 TEST(ConfigLoader, WhatTheReadoutRefusesIsRefusedHereWithItsPosition) {
@@ -277,7 +277,7 @@ TEST(ConfigLoader, LoadsFromAFile) {
 namespace gyrod::config {
 namespace {
 
-// Issue 17: [total_station], off unless enabled; its mistakes named with file and line.
+// [total_station] is off unless enabled; its mistakes are named with file and line.
 TEST(ConfigLoader, TotalStationIsOffByDefaultAndReadsItsKeys) {
   const Config defaults = parse_config("", "test.toml");
   EXPECT_FALSE(defaults.total_station.enabled);

@@ -1,4 +1,4 @@
-# Tests of gyrod_daemon (issue 7).
+# Tests of gyrod_daemon.
 gyrod_add_gtest(daemon_unit_test
   SOURCES json_writer_test.cpp record_serializer_test.cpp request_test.cpp measurement_set_test.cpp measurement_ids_test.cpp
           reading_request_test.cpp measurement_annotation_test.cpp
@@ -81,7 +81,7 @@ gyrod_add_gtest(daemon_pipeline_allocation_test
   LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
   LABELS threads)
 
-# Issue 16: gyrod attacked as a hostile local client would, and fed damaged inputs.
+# Hardening: gyrod attacked as a hostile local client would, and fed damaged inputs.
 gyrod_add_gtest(daemon_hardening_test
   SOURCES hardening_daemon_test.cpp hardening_inputs_test.cpp
   LIBS gyrod_daemon gyrod_daemon_test_support
@@ -104,14 +104,14 @@ gyrod_add_gtest(daemon_camera_motion_e2e_test
 add_dependencies(daemon_camera_motion_e2e_test gyrod)
 target_compile_definitions(daemon_camera_motion_e2e_test PRIVATE GYROD_BIN="$<TARGET_FILE:gyrod>")
 
-# HISTORY and JOURNAL (issue 13): the history ring, and both requests through the
+# HISTORY and JOURNAL: the history ring, and both requests through the
 # socket server; the counting allocator proves frames cost the history no allocation.
 gyrod_add_gtest(daemon_history_test
   SOURCES history_ring_test.cpp socket_history_test.cpp
   LIBS gyrod_daemon gyrod_daemon_test_support gyrod_counting_allocator
   LABELS threads)
 
-# The total station's thread with the simulated instrument on a pty (issue 17).
+# The total station's thread with the simulated instrument on a pty.
 gyrod_add_gtest(daemon_total_station_test
   SOURCES total_station_link_test.cpp
   LIBS gyrod_daemon

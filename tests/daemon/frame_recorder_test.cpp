@@ -359,7 +359,7 @@ TEST(FrameRecorder, RefusedWhenTheDirectoryCannotBeCreated) {
   EXPECT_TRUE(loop.wait_for(Kind::recording_refused).has_value());
 }
 
-// Issue 16: a fast recording stopped with 9-35 MiB free, not the documented 64 MiB
+// Hardening: a fast recording stopped with 9-35 MiB free, not the documented 64 MiB
 // (free space was looked at once a second). A disk that fills with what is written:
 // the recording stops with the threshold still free, whatever the frame rate.
 TEST(FrameRecorder, ARecordingStopsBeforeTheDiskHasLessThanTheThresholdFree) {

@@ -1,5 +1,5 @@
 // The shipped gyrod's real pipeline (fake V4L2 device -> capture -> readout -> fitter)
-// end to end when things go wrong (issue 7, "Done when"): the camera unplugged and
+// end to end when things go wrong (the daemon's acceptance checks): the camera unplugged and
 // replugged mid-measurement ([source] faults, the fake device's fault injection), with
 // the measurement going on and the lost frames counted; SIGKILL mid-measurement and a
 // restart that recovers the journal; SIGTERM ending cleanly with the LEDs in their

@@ -101,7 +101,7 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   EXPECT_LE(std::abs(mean - params.signal.mean_incr), 3.0 * sigma) << "mean " << mean << " +- " << sigma;
   EXPECT_NEAR(summary.at("omega").get<double>(), params.signal.main.omega_rad_s,
               3.0 * summary.at("omega_sigma").get<double>());
-  // Issue 11: mean_sigma is the total of its statistical and systematic parts (the
+  // mean_sigma is the total of its statistical and systematic parts (the
   // latter the tick map's uncertainty at the mean: present, and on a clean display well
   // below the noise's part); the state says why; a clean scene passes the fit's checks
   // (the readout's sigma given to the fit).
@@ -128,7 +128,7 @@ TEST_F(ShippedGyrod, ReplaysAnImageSequenceToFramesAndASummaryAtTheTruth) {
   EXPECT_GT(with_parts, 100);
 }
 
-// Issue 11: the camera knocked by 2.5 px on the display after the tape-zero fit has
+// The camera knocked by 2.5 px on the display after the tape-zero fit has
 // converged. Before, the robust loss rejected every later frame while mean and sigma
 // froze and the state stayed "converged". The fit must be honest about it: with a
 // readout that does not correct the step, an EVENT (on the stream and in the journal)

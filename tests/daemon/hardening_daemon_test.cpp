@@ -1,4 +1,4 @@
-// Issue 16, the daemon attacked as a hostile local client would: gyrod (with the TEST
+// Hardening, the daemon attacked as a hostile local client would: gyrod (with the TEST
 // FAKE pipeline, so only the daemon is under test) over its real socket, its journal
 // on a filesystem that fills up, its state directory. Each test failed on the main
 // branch before the fix; the comment says how.

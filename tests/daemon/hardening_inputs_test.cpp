@@ -1,4 +1,4 @@
-// Issue 16, the shipped gyrod fed damaged inputs: image files whose headers lie,
+// Hardening, the shipped gyrod fed damaged inputs: image files whose headers lie,
 // recordings with impossible timestamps, sizes and payloads, frames.csv rows that point
 // at devices, configs --check-config accepted but start-up refused, a recording that
 // filled the disk, symlinks in the state directory. Each test failed on the main

@@ -311,7 +311,7 @@ bool every_line_complete_and_valid(const std::string& text) {
   return true;
 }
 
-// Issue 16: a measurement running while the state filesystem filled up tore the
+// Hardening: a measurement running while the state filesystem filled up tore the
 // journal ("position":5.6{"class":"SAMPLE",...); after space returned and a restart,
 // recovery cut the file there and the stopped measurement came back as `recovered`
 // with a fraction of its frames. Now: whole records or nothing, the records wait in
@@ -428,7 +428,7 @@ TEST(Journal, StoppingWhileTheDiskIsFullLeavesAFileTheRecoveryFinishes) {
   EXPECT_EQ(scan.recovered[0].discarded_bytes, 0u) << "nothing torn to cut";
 }
 
-// Issue 16: a SUMMARY after a line torn by an older gyrod used to be ignored (the
+// Hardening: a SUMMARY after a line torn by an older gyrod used to be ignored (the
 // recovery cut the file at the tear and recovered a fraction of the measurement).
 TEST(JournalRecovery, ASummaryAfterATornLineCounts) {
   TempDir source;

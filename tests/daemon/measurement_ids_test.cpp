@@ -8,7 +8,7 @@
 namespace gyrod::daemon {
 namespace {
 
-// Issue 16: 6 x START/STOP in one second gave -gyro, -2, -3, -2, -3, -2 (the old
+// Hardening: 6 x START/STOP in one second gave -gyro, -2, -3, -2, -3, -2 (the old
 // new_id() remembered one id and looked for files the journal had not written yet).
 TEST(MeasurementIds, ManyInOneSecondAreAllDifferent) {
   MeasurementIds ids;

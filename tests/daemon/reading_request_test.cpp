@@ -1,4 +1,4 @@
-// READING and the EXPORT selection (issue 12): what the parser takes and what it refuses.
+// READING and the EXPORT selection: what the parser takes and what it refuses.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

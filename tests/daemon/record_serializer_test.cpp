@@ -68,7 +68,7 @@ TEST(FrameRecord, HasTheContractFieldsWithTheirUnits) {
   EXPECT_EQ(j.at("amplitude"), 6.2173);
   EXPECT_EQ(j.at("damping"), -4.46e-6);
   EXPECT_EQ(j.at("state"), "estimating");
-  // Issue 11: the two parts of mean_sigma (the total), the checks and the state's reason.
+  // The two parts of mean_sigma (the total), the checks and the state's reason.
   EXPECT_EQ(j.at("mean_sigma_stat"), 0.00012);
   EXPECT_EQ(j.at("mean_sigma_sys"), 0.0000721);
   EXPECT_EQ(j.at("residual_chi2"), 1.02);

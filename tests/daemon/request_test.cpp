@@ -89,7 +89,7 @@ TEST(Request, ErrorsSayWhatToSend) {
   EXPECT_THAT(error_of("{\"class\":\"STATUS\",\"tag\":\"\xff\"}"), HasSubstr("not a JSON object"));  // invalid UTF-8
 }
 
-// Issue 16: a deep value used to be echoed into the ERROR through json::dump(), which
+// Hardening: a deep value used to be echoed into the ERROR through json::dump(), which
 // recurses once per level (SIGSEGV at 50,000 levels); an ERROR also used to grow with
 // what was sent. Now the depth is refused before parsing and messages quote at most a
 // few dozen bytes.

@@ -374,7 +374,7 @@ TEST_F(SocketServerTest, SeededResultsAreListed) {
   EXPECT_EQ(results->at("results")[0].at("end"), "recovered");
 }
 
-// Issue 16: 64 connections that never sent a thing held every client slot for ever
+// Hardening: 64 connections that never sent a thing held every client slot for ever
 // (the stall timeout covers only clients with output pending).
 TEST_F(SocketServerTest, IdleClientsTimeOutWatchersAndRecordersDoNot) {
   config::SocketConfig socket;
@@ -402,7 +402,7 @@ TEST_F(SocketServerTest, IdleClientsTimeOutWatchersAndRecordersDoNot) {
   EXPECT_TRUE(commands_.try_pop(command)) << "the RECORD reached the processing thread";
 }
 
-// Issue 16: 20,000 ANNOTATEs in one go used to be forwarded one by one (each an open,
+// Hardening: 20,000 ANNOTATEs in one go used to be forwarded one by one (each an open,
 // write and fdatasync of a finished result's file), starving the running
 // measurement's journal; nothing said no.
 TEST_F(SocketServerTest, RequestsBeyondTheRateGetOneErrorAndAreIgnored) {

@@ -60,7 +60,7 @@ if [ ! -e /usr/local/bin/gyrod ] && verify "$work/missing.service" > /dev/null; 
   fail "verify accepted a missing ExecStart binary"
 fi
 
-# Required pieces of issue 7.
+# Required pieces of the service unit.
 for key in "Type=notify" "WatchdogSec=" "Restart=on-failure" "User=gyrod" "SupplementaryGroups=video gpio" \
            "RuntimeDirectory=gyrod" "StateDirectory=gyrod" "ProtectSystem=strict" "PrivateTmp=yes" \
            "NoNewPrivileges=yes" "DevicePolicy=closed" "DeviceAllow=char-video4linux rw" "DeviceAllow=char-gpiochip rw" \

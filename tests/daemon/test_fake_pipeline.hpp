@@ -2,7 +2,7 @@
 // TEST FAKE. A stand-in for the measurement pipeline, used only by the daemon's tests
 // and benchmarks, never by the shipped gyrod: it makes up pointer positions from the
 // paper's tape-zero model plus noise, and its "fit" is a running average with its
-// standard error (not the oscillation fit of issue 4). What it exercises is the daemon
+// standard error (not the oscillation fit of core/fit). What it exercises is the daemon
 // around the pipeline: threads, lifecycle, publishing, journal, LEDs, watchdog.
 // Options ("key=value,key=value", e.g. from $GYROD_FAKE):
 //   fps=200         pacing in frames per wall-clock second (0: as fast as possible)

@@ -1,4 +1,4 @@
-# Fuzz harnesses (issue 16) for the request parser, the config loader, the recording
+# Fuzz harnesses for the request parser, the config loader, the recording
 # reader, the image-sequence reader and each image decoder; seeds in corpus/<name>/.
 #
 # Normal builds (CI): fuzz_seed_replay, every harness in one executable, replays the

@@ -1,4 +1,4 @@
-# Tests of gyrod_link (issue 17): the codec, the serial port through a real pty and
+# Tests of gyrod_link: the codec, the serial port through a real pty and
 # injected kernel errors, the client against the simulated total station on a pty.
 gyrod_add_gtest(link_geocom_codec_test
   SOURCES geocom_codec_test.cpp

@@ -42,7 +42,7 @@ TEST(ParamsJson, RoundTripsTheFieldScenes) {
   EXPECT_EQ(q.scene.distortion.k1, -0.07);
   EXPECT_EQ(q.scene.eyepiece.radius_px, 250.0);
   EXPECT_EQ(q.scene.camera_thermal_tau_s, 240.0);
-  // The defaults are the issue-3 scenes: no distortion, no eyepiece, a Gaussian pointer.
+  // The defaults are those of the clean and hard scenes: no distortion, no eyepiece, a Gaussian pointer.
   const nlohmann::json d = to_json(SimulationParams{});
   EXPECT_EQ(d.at("scene").at("distortion").at("k1"), 0.0);
   EXPECT_EQ(d.at("scene").at("eyepiece").at("radius_px"), 0.0);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# gyrosim writes the image-sequence format exactly (issue 2), refuses to overwrite,
+# gyrosim writes the image-sequence format exactly, refuses to overwrite,
 # and names bad input.
 set -euo pipefail
 gyrosim=$1

@@ -1,4 +1,4 @@
-// The checks of the fit against the data (issue 11; docs/fitter.md, "Checks"): each
+// The checks of the fit against the data (docs/fitter.md, "Checks"): each
 // trigger on a synthetic series that needs it (a step, a slow drift, a correlated error,
 // a readout sigma that is too small, a run of rejected frames, the wrong kind), and its
 // absence on clean data and on outliers the robust loss is there for.
@@ -124,7 +124,7 @@ TEST(FitChecks, OutliersAndMisreadsAreNoEvent) {
 }
 
 // A camera knocked by 2.5 px (0.16 incr) at mid-measurement: every later frame is
-// rejected. Before issue 11 the state stayed "converged" with a frozen mean.
+// rejected. Before these checks the state stayed "converged" with a frozen mean.
 TEST(FitChecks, AStepIsARejectedRunAndTheFitIsSuspectUntilTheEnd) {
   constexpr double kKnock = 450.0;
   Series s = make_series(testing::gyro_spec(900.0, 0.002, 35));
@@ -156,7 +156,7 @@ TEST(FitChecks, AStepIsARejectedRunAndTheFitIsSuspectUntilTheEnd) {
 
 // A knock early on, while the frames after it will be the majority: the robust scale is
 // the kept samples' once the fit is determined, so the fit does not slide onto a
-// compromise between the two readouts (it did before issue 11: z ~ 250, "converged").
+// compromise between the two readouts (it used to: z ~ 250, "converged").
 TEST(FitChecks, AnEarlyStepDoesNotDragTheFitOntoACompromise) {
   constexpr double kKnock = 300.0;
   Series s = make_series(testing::gyro_spec(900.0, 0.002, 36));

@@ -1,5 +1,5 @@
 // Bad values, each on its own and through the equations: an InputError naming the
-// field, never a number (issue 5).
+// field, never a number.
 #include <cmath>
 #include <limits>
 

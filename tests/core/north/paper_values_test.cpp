@@ -1,4 +1,4 @@
-// The paper's numbers from its own inputs (issue 5, "Done when"), and its misprints
+// The paper's numbers from its own inputs (an acceptance check), and its misprints
 // recorded as such (NOTES.md, errata 1-3).
 #include <cmath>
 

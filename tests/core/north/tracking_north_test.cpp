@@ -1,4 +1,4 @@
-// The tracking north (issue 12): (15) with the readings' mean alpha_s_k and the tracking's
+// The tracking north: (15) with the readings' mean alpha_s_k and the tracking's
 // u_k, compared with the azimuth measurement's alpha_K in sigma.
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// gyroctl evaluate (issue 12): a recording in each format through gyrod's own pipeline,
+// gyroctl evaluate: a recording in each format through gyrod's own pipeline,
 // no frame lost to start-up, the same frames giving the same result bit for bit; the set
 // file and the readings CSV read strictly.
 #include <cmath>

@@ -209,7 +209,7 @@ TEST(WatchView, ScreenFitsTheTerminalAndSaysTheState) {
   for (const auto& l : plain) EXPECT_EQ(l.find('\x1b'), std::string::npos) << l;
 }
 
-// Issue 11: a suspect fit says why, and the fit's events are shown, never silence.
+// A suspect fit says why, and the fit's events are shown, never silence.
 TEST(WatchView, SuspectStateAndEventsAreShown) {
   const std::string reason =
       "suspect: the robust loss rejects the frames since t = 450.0 s (100 % of the last 10 s): the readout left the "

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A whole set-up end to end (issue 12): gyrosim --set-up renders tape zero, two
+"""A whole set-up end to end: gyrosim --set-up renders tape zero, two
 settings, tracking (with its circle readings) and the azimuth from one instrument with a
 known truth (short, low-resolution renders); then
 

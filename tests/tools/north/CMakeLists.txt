@@ -1,4 +1,4 @@
-# tests of tools/gyroctl's north subcommand (issue 5)
+# tests of tools/gyroctl's north subcommand
 gyrod_add_gtest(tools_north_test SOURCES north_input_json_test.cpp LIBS gyroctl_north)
 target_compile_definitions(tools_north_test PRIVATE GYROD_SOURCE_DIR="${GYROD_SOURCE_DIR}")
 

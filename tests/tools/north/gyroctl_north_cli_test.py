@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""gyroctl north from the outside (issue 5): the JSON contract and the paper's numbers
+"""gyroctl north from the outside: the JSON contract and the paper's numbers
 from docs/examples, partial input, and every bad input: non-zero exit, a message naming
 the field on stderr, and never a number on stdout."""
 import copy

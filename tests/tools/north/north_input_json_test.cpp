@@ -1,5 +1,5 @@
 // The measurement-set file, read strictly: every malformed file is an InputError that
-// names the key (issue 5), and the writer's output reads back to the same inputs.
+// names the key, and the writer's output reads back to the same inputs.
 #include "tools/gyroctl/north_input_json.hpp"
 
 #include <cmath>
