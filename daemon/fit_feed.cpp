@@ -14,6 +14,7 @@ constexpr std::int64_t kSystematicCadence = 25;
 }  // namespace
 
 void FitFeed::reset(core::fit::IncrementalFitter& fitter) {
+  held_.clear();
   samples_ = 0;
   scale_generation_ = -1;
   field_set_ = false;
@@ -24,17 +25,34 @@ void FitFeed::reset(core::fit::IncrementalFitter& fitter) {
 bool FitFeed::add(const core::readout::PointerReadout& readout, const core::readout::PointerReading& reading,
                   double t_s, core::fit::IncrementalFitter& fitter) {
   if (!reading.ok() || !std::isfinite(reading.position_incr)) return false;
-  // Not through the first frame's map: one frame's tick noise is a common error of every
-  // reading made through it (a spurious roll, extrapolated to the pointer rows, put 25
-  // readings 2.5e-3 incr off and the tape zero's omega 7 sigma off), and the refined map
-  // that follows brings its own error field, not that one. The map is refined within
-  // the first `reference_frames` frames (1 s at 25 fps).
-  if (readout.scale_provisional()) return false;
   const double sigma_incr =
       std::isfinite(reading.sigma_incr) ? reading.sigma_incr : std::numeric_limits<double>::quiet_NaN();
+  // Not through the first frame's map: one frame's tick noise is a common error of every
+  // reading made through it (a spurious roll, extrapolated to the pointer rows, put 25
+  // readings 2.5e-3 incr off and the tape zero's omega 7 sigma off), and the averaged map
+  // that follows brings its own error field, not that one. Held, and converted again
+  // through the averaged map (within the first `reference_frames` frames, 1 s at 25 fps).
+  if (readout.scale_provisional()) {
+    if (held_.size() < held_.capacity() && std::isfinite(reading.position_px) &&
+        std::isfinite(reading.camera_shift_px)) {
+      held_.push_back({t_s, reading.position_px, reading.camera_shift_px, sigma_incr});
+    }
+    return false;
+  }
+  if (!held_.empty()) add_held(readout, fitter);
   fitter.add_sample(t_s, reading.position_incr, sigma_incr);
   update_systematic_sigma(readout, fitter);
   return true;
+}
+
+void FitFeed::add_held(const core::readout::PointerReadout& readout, core::fit::IncrementalFitter& fitter) {
+  for (const HeldReading& h : held_) {
+    // The shift then, in the averaged map's frame: the readout keeps the shift continuous
+    // across the change of reference (TickScale::update).
+    const double u_incr = readout.reconverted_incr(h.position_px, h.camera_shift_px);
+    if (std::isfinite(u_incr)) fitter.add_sample(h.t_s, u_incr, h.sigma_incr);
+  }
+  held_.clear();
 }
 
 void FitFeed::update_systematic_sigma(const core::readout::PointerReadout& readout,

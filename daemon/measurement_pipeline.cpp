@@ -280,7 +280,7 @@ void MeasurementPipeline::fill_fit(FrameRecord& record) const {
     // FitFeed holds the readings back meanwhile (fit_feed.cpp says why): say so.
     record.fit.state_reason.assign(
         "acquiring: the tick scale's reference is averaged over the measurement's first frames; the fit starts "
-        "when it is ready");
+        "with it, these readings converted again");
   }
 }
 

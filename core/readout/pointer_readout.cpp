@@ -51,6 +51,11 @@ bool PointerReadout::ticks_convert() const {
   return config_.scale.mode == ScaleMode::ticks && (s == TickScaleState::learning || s == TickScaleState::ready);
 }
 
+double PointerReadout::reconverted_incr(double position_px, double camera_shift_px) const {
+  if (!ticks_convert()) return PointerReading::kNaN;
+  return config_.scale.sign * tick_scale_.label_at(position_px, camera_shift_px);
+}
+
 double PointerReadout::scale_sigma_incr(double position_incr) const {
   if (!ticks_convert()) return 0.0;
   if (!tick_scale_.ready() || !std::isfinite(position_incr)) return PointerReading::kNaN;

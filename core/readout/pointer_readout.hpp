@@ -77,6 +77,10 @@ class PointerReadout {
   /// True while positions convert through the first frame's provisional tick map
   /// (TickScale::provisional): good for the live display, not for the fit.
   [[nodiscard]] bool scale_provisional() const { return ticks_convert() && tick_scale_.provisional(); }
+  /// position_incr of a reading made earlier in this measurement (its position_px and
+  /// camera_shift_px) through the tick map in use now: the provisional map's readings
+  /// once the averaged map replaced it. NaN in linear mode or while the map is not ready.
+  [[nodiscard]] double reconverted_incr(double position_px, double camera_shift_px) const;
   /// Changes whenever the tick map is rebuilt (its field changes with it).
   [[nodiscard]] int scale_generation() const { return tick_scale_.map_generation(); }
 

@@ -491,6 +491,11 @@ double TickScale::label_at(double x_px) const {
   return fit_.geometry.label_at(x_px, setup_.pointer_rows, shift_px_);
 }
 
+double TickScale::label_at(double x_px, double shift_px) const {
+  if (!ready() || !std::isfinite(shift_px)) return kNaN;
+  return fit_.geometry.label_at(x_px, setup_.pointer_rows, shift_px - shift_offset_px_);
+}
+
 double TickScale::local_pitch_px(double j) const {
   if (state_ != TickScaleState::ready) return kNaN;
   return fit_.geometry.local_pitch_px(j, setup_.pointer_rows);

@@ -90,6 +90,9 @@ class TickScale {
   /// Label position j (increments along the image direction) of a pointer whose
   /// profile over the pointer rows is centred at column x_px in this frame; NaN if not ready.
   [[nodiscard]] double label_at(double x_px) const;
+  /// The same through the current map for a pointer read earlier at x_px while the
+  /// display's shift was `shift_px` (as shift_px() said then); NaN if not ready.
+  [[nodiscard]] double label_at(double x_px, double shift_px) const;
   /// Image px per increment at label position j in the pointer rows.
   [[nodiscard]] double local_pitch_px(double j) const;
   /// Image px the pointer moves per px of shift at j (1 without distortion).

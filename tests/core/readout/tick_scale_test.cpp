@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,10 @@ TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
   auto config = config_for(scene, ScaleMode::ticks);
   Camera run(scene, config);
   const int reference = config.shift.reference_frames;
+  struct Early {
+    double u, position_px, camera_shift_px;
+  };
+  std::vector<Early> early;  // read through the provisional map
   for (int i = 0; i < reference + 40; ++i) {
     const double u = swing(i);
     const PointerReading r = run.at(scene, u, 0.0);
@@ -55,6 +60,17 @@ TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
     EXPECT_TRUE(r.scale_sigma_incr >= 0.0 && r.scale_sigma_incr < 1e-4) << r.scale_sigma_incr;
     // Provisional (not for the fit: daemon/fit_feed.cpp) until the averaged reference replaces the first frame's.
     EXPECT_EQ(run.readout.scale_provisional(), i < reference - 1) << i;
+    if (run.readout.scale_provisional()) {
+      // Through the map in use: the reading itself.
+      EXPECT_NEAR(run.readout.reconverted_incr(r.position_px, r.camera_shift_px), r.position_incr, 1e-9) << i;
+      early.push_back({u, r.position_px, r.camera_shift_px});
+    }
+  }
+  // The early readings through the averaged map (what the fit gets: daemon/fit_feed.cpp).
+  ASSERT_EQ(early.size(), static_cast<std::size_t>(reference - 1));
+  for (const Early& e : early) {
+    EXPECT_NEAR(run.readout.reconverted_incr(e.position_px, e.camera_shift_px), e.u,
+                kTickCleanTolerancePx / scene.scale.px_per_incr);
   }
   EXPECT_EQ(run.readout.tick_scale().state(), TickScaleState::ready);
   EXPECT_EQ(run.readout.tick_scale().geometry_fit().model, GeometryModel::linear);
