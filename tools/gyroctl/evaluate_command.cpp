@@ -3,7 +3,6 @@
 // gyrod's own pipeline into the results store, and the measurement set for gyroctl north
 // (docs/gyroctl.md, "evaluate"). No gyrod needs to run.
 #include <cerrno>
-#include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -20,7 +19,6 @@
 #include "daemon/measurement_set.hpp"
 #include "daemon/protocol.hpp"
 #include "daemon/record_serializer.hpp"
-#include "daemon/utc_time.hpp"
 #include "tools/gyroctl/command_support.hpp"
 #include "tools/gyroctl/export_roles.hpp"
 #include "tools/gyroctl/measurement_text.hpp"
@@ -132,20 +130,8 @@ int run_evaluate(const EvaluateOptions& o) {
   w.end_array();
   daemon::write_export_notes(w, set);
   w.end_object();
-  const json reply = json::parse(w.view());
-  json out = reply.at("set");
-  out["meta"]["exported_utc"] = daemon::utc_iso8601(std::chrono::system_clock::now());
-  out["meta"]["exported_by"] = "gyroctl evaluate " + o.setup;
-  out["meta"]["gyrod"] = std::string(daemon::kRelease);
-  const std::string text = out.dump(2) + "\n";
-  const bool to_stdout = o.output.empty() || o.output == "-";
-  if (to_stdout) {
-    std::cout << text;
-  } else {
-    write_file_whole(o.output, text, o.force);
-    info << "wrote the measurement set to " << o.output << '\n';
-  }
-  info << export_report(reply) << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';
+  write_measurement_set(json::parse(w.view()), "gyroctl evaluate " + o.setup, std::string(daemon::kRelease), o.output,
+                        o.force);
   return 0;
 }
 

@@ -1,7 +1,6 @@
 // gyroctl export [ID...] [-o FILE]: the measurement set `gyroctl north FILE` reads, built
 // by gyrod from its results (docs/protocol.md, EXPORT).
 #include <cerrno>
-#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -11,7 +10,6 @@
 #include <string_view>
 
 #include "core/error.hpp"
-#include "daemon/utc_time.hpp"
 #include "tools/gyroctl/command_support.hpp"
 #include "tools/gyroctl/export_roles.hpp"
 #include "tools/gyroctl/gyrod_client.hpp"
@@ -48,21 +46,7 @@ int run_export(const ExportOptions& o) {
     std::cout << reply.dump() << '\n';
     return 0;
   }
-  nlohmann::json set = reply.at("set");
-  nlohmann::json& meta = set["meta"];
-  meta["exported_utc"] = daemon::utc_iso8601(std::chrono::system_clock::now());
-  meta["exported_by"] = "gyroctl export";
-  meta["gyrod"] = client.version().value("release", "");
-  const std::string text = set.dump(2) + "\n";
-  const bool to_stdout = o.output.empty() || o.output == "-";
-  std::ostream& info = to_stdout ? std::cerr : std::cout;
-  if (to_stdout) {
-    std::cout << text;
-  } else {
-    write_file_whole(o.output, text, o.force);
-    info << "wrote the measurement set to " << o.output << '\n';
-  }
-  info << export_report(reply) << "next: gyroctl north " << (to_stdout ? "FILE" : o.output) << '\n';
+  write_measurement_set(reply, "gyroctl export", client.version().value("release", ""), o.output, o.force);
   return 0;
 }
 

@@ -1,6 +1,11 @@
 #include "tools/gyroctl/export_roles.hpp"
 
 #include <array>
+#include <chrono>
+#include <iostream>
+
+#include "daemon/utc_time.hpp"
+#include "tools/gyroctl/command_support.hpp"
 
 namespace gyrod::tools::gyroctl {
 
@@ -47,6 +52,25 @@ std::string export_report(const json& reply) {
     for (const auto& n : reply.at("notes")) out += "  note      " + n.get<std::string>() + "\n";
   }
   return out;
+}
+
+void write_measurement_set(const json& reply, const std::string& exported_by, const std::string& gyrod_release,
+                           const std::string& output, bool force) {
+  json set = reply.at("set");
+  json& meta = set["meta"];
+  meta["exported_utc"] = daemon::utc_iso8601(std::chrono::system_clock::now());
+  meta["exported_by"] = exported_by;
+  meta["gyrod"] = gyrod_release;
+  const std::string text = set.dump(2) + "\n";
+  const bool to_stdout = output.empty() || output == "-";
+  std::ostream& info = to_stdout ? std::cerr : std::cout;
+  if (to_stdout) {
+    std::cout << text;
+  } else {
+    write_file_whole(output, text, force);
+    info << "wrote the measurement set to " << output << '\n';
+  }
+  info << export_report(reply) << "next: gyroctl north " << (to_stdout ? "FILE" : output) << '\n';
 }
 
 }  // namespace gyrod::tools::gyroctl

@@ -29,4 +29,11 @@ struct ExportRoles {
 /// is missing, what was marked or passed over and why.
 [[nodiscard]] std::string export_report(const nlohmann::json& reply);
 
+/// Writes the set of an EXPORT reply (its "set", stamped with the UTC time, `exported_by`
+/// and gyrod's release) to `output`, or to stdout if it is empty or "-"; an existing file
+/// needs `force`. Then export_report and the next step, on stderr when the set went to
+/// stdout, else on stdout. `gyroctl export` and `gyroctl evaluate` end with it.
+void write_measurement_set(const nlohmann::json& reply, const std::string& exported_by,
+                           const std::string& gyrod_release, const std::string& output, bool force);
+
 }  // namespace gyrod::tools::gyroctl
