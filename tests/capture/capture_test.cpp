@@ -361,13 +361,19 @@ TEST(Capture, RealtimePacingFollowsTheTimestampsAndTheSpeedFactor) {
   }
 }
 
-TEST(Capture, ASlowConsumerGetsDropsCountedAndHonestTimestamps) {
+// 60 frames at 200 fps, real time, four buffers, the newest dropped when the queue is full.
+Rig fast_replay_rig() {
   Rig s;
   s.frames = 60;
   s.fps = 200.0;
   s.device.pacing = Pacing::realtime();
   s.settings.overflow = OverflowPolicy::drop_newest;
   s.settings.camera.buffer_count = 4;
+  return s;
+}
+
+TEST(Capture, ASlowConsumerGetsDropsCountedAndHonestTimestamps) {
+  Rig s = fast_replay_rig();
   PatternSource* source = nullptr;
   auto fc = start(s, nullptr, nullptr, &source);
   std::int64_t delivered = 0;
@@ -394,12 +400,7 @@ TEST(Capture, ASlowConsumerGetsDropsCountedAndHonestTimestamps) {
 // not counted as drops (ASlowConsumerGetsDropsCountedAndHonestTimestamps: the same rig
 // with a consumer that stops taking frames does count them).
 TEST(Capture, FramesAfterProcessingFinishedAreNotCountedAsDrops) {
-  Rig s;
-  s.frames = 60;
-  s.fps = 200.0;
-  s.device.pacing = Pacing::realtime();
-  s.settings.overflow = OverflowPolicy::drop_newest;
-  s.settings.camera.buffer_count = 4;
+  Rig s = fast_replay_rig();
   auto fc = start(s);
   fc.capture->stop_delivering();
   // 60 frames at 200 fps: the replay is over after 0.3 s; nobody takes a frame.
