@@ -231,6 +231,11 @@ void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord&
       scale_checked_ = true;
       check_scale_labelling(ticks);
     }
+  } else if (ticks.labelling_contradicted() && !scale_checked_) {
+    scale_checked_ = true;
+    const std::string_view why = ticks.reason();
+    log::error("scale: %.*s (scale.px_per_incr = %g px)", static_cast<int>(why.size()), why.data(),
+               readout_.config().scale.px_per_incr);
   }
   if (reading_.ok()) {
     record.position_incr = reading_.position_incr;

@@ -314,6 +314,10 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
     r.surveyor.calibrated = false;
     std::fprintf(stderr, "bench_trust_scenes: calibrate_scale failed (%s); using the true scale\n", e.what());
   }
+  if (g_diag) {
+    std::fprintf(stderr, "diag [scale] surveyed zero %.3f px, %.4f px/incr; true zero %.3f px, %.4f px/incr\n",
+                 surveyed.zero_px, surveyed.px_per_incr, true_scale.zero_px, true_scale.px_per_incr);
+  }
   Chain surveyor = make_chain(surveyed, scene, kind_of(signal), params.timing.fps);
   Chain truth = make_chain(true_scale, scene, kind_of(signal), params.timing.fps);
 
@@ -566,6 +570,7 @@ void print_row(const Row& r, bool clean) {
 
 struct Options {
   int seeds = 50;
+  int first_seed = 0;  // --first-seed: look at one run of a table again
   std::vector<std::string> scenes;
   std::vector<Signal> signals{Signal::gyro, Signal::tape_zero};
   double duration_scale = 1.0;
@@ -587,9 +592,10 @@ std::vector<std::string> split(const std::string& list) {
 void usage() {
   std::printf(
       "usage: bench_trust_scenes [--seeds N] [--scenes a,b,...] [--signals gyro,tape-zero] [--duration-scale F]\n"
-      "                          [--threads N] [--holdout] [--list]\n"
+      "                          [--first-seed K] [--threads N] [--holdout] [--list]\n"
       "  --seeds N           runs per scene and signal (default 50: the issue's target)\n"
       "  --scenes LIST       scenes to run (default all; --list shows them)\n"
+      "  --first-seed K      start at seed index K (with --seeds 1: one run of a table again)\n"
       "  --duration-scale F  shorten the runs for development (default 1: 900 s gyro, 300 s tape zero)\n"
       "  --holdout           the hold-out set (other seeds and display geometry): report it separately\n"
       "  --diag              per run on stderr: the final mean's error split into the map's and the pointer's\n"
@@ -613,6 +619,8 @@ Options parse(int argc, char** argv) {
     };
     if (k == "--seeds") {
       o.seeds = std::max(1, std::atoi(value().c_str()));
+    } else if (k == "--first-seed") {
+      o.first_seed = std::max(0, std::atoi(value().c_str()));
     } else if (k == "--scenes") {
       o.scenes = split(value());
     } else if (k == "--signals") {
@@ -708,7 +716,7 @@ int main(int argc, char** argv) {
       std::atomic<int> failures{0};
       parallel_for(o.seeds, o.threads, [&](int i) {
         try {
-          const SimulationParams params = draw_scene(scene, signal, i, o.holdout, o.duration_scale);
+          const SimulationParams params = draw_scene(scene, signal, o.first_seed + i, o.holdout, o.duration_scale);
           results[static_cast<std::size_t>(i)] = run_one(params, signal, per_instrument);
           if (g_diag) {
             for (const ChainResult* c :
@@ -720,7 +728,7 @@ int main(int argc, char** argv) {
                   "map err avg %+.2e at mean %+.2e (z_sys %+.1f) pointer err avg %+.2e | %s | k1 %+.3f "
                   "c (%+.0f,%+.0f) | %s conv>5 %zu first at %.0f s; worst z %+.1f at %.0f s: err %+.2e stat %.2e "
                   "sys %.2e\n",
-                  scene.c_str(), name(signal), i,
+                  scene.c_str(), name(signal), o.first_seed + i,
                   c == &results[static_cast<std::size_t>(i)].surveyor ? "surveyor" : "truth", c->final_error_incr,
                   c->final_sigma_incr, c->final_sigma_stat_incr, c->final_sigma_sys_incr,
                   c->final_error_incr / c->final_sigma_incr, c->map_error_sum_incr / n, c->map_error_at_mean_incr,
@@ -741,7 +749,8 @@ int main(int argc, char** argv) {
           }
         } catch (const std::exception& e) {
           ++failures;
-          std::fprintf(stderr, "bench_trust_scenes: %s %s seed %d: %s\n", scene.c_str(), name(signal), i, e.what());
+          std::fprintf(stderr, "bench_trust_scenes: %s %s seed %d: %s\n", scene.c_str(), name(signal), o.first_seed + i,
+                       e.what());
         }
       });
       std::vector<ChainResult> surveyor;

@@ -192,6 +192,9 @@ void PointerReadout::resolve_tick_rows(const cv::Mat& frame) {
     // pointer rows themselves if they show the ticks).
     try {
       tick_rows_ = find_tick_rows(frame, 0.6 * config_.scale.px_per_incr, 1.6 * config_.scale.px_per_incr);
+      // A comb of any pitch: if [scale]'s pitch is a fraction of the display's, the
+      // ticks still show, and the tick scale says so rather than reading through it.
+      if (tick_rows_.empty()) tick_rows_ = find_tick_rows(frame, 4.0, 0.0);
     } catch (const InputError&) {
       tick_rows_ = {};  // a frame too small to search: no ticks, the scale stays linear
     }
@@ -269,6 +272,13 @@ void PointerReadout::process(const cv::Mat& frame, PointerReading& out) {
 }
 
 void PointerReadout::convert(PointerReading& out) const {
+  if (config_.scale.mode == ScaleMode::ticks && tick_scale_.labelling_contradicted()) {
+    // The ticks contradict [scale]'s pitch: the linear scale from it would be as wrong.
+    out.status = ReadoutStatus::no_scale;
+    out.candidate_px = out.position_px;
+    out.position_px = out.position_incr = out.sigma_px = out.sigma_incr = PointerReading::kNaN;
+    return;
+  }
   if (!ticks_convert()) {
     // The fixed linear scale (NOTES.md, section 3.1), optionally moved with the ticks.
     out.scale_mode = ScaleMode::linear;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <string>
 
@@ -152,6 +153,82 @@ LineFitOfScale fit_scale(const std::vector<TickMark>& ticks) {
   return f;
 }
 
+// Local maxima of the polarity-signed high-passed band profile, each fitted with the line
+// model; `typical` receives a typical tick's height (for the label reading).
+std::vector<TickMark> find_tick_marks(const std::vector<double>& profile, double pitch_px, Polarity polarity,
+                                      double& typical) {
+  const auto w = static_cast<int>(profile.size());
+  const int d = std::max(2, static_cast<int>(std::lround(0.5 * pitch_px)));
+  const double sign = polarity == Polarity::dark ? -1.0 : 1.0;
+  std::vector<double> line(static_cast<std::size_t>(w), 0.0);
+  for (int x = d; x < w - d; ++x) {
+    const auto i = static_cast<std::size_t>(x);
+    line[i] = sign * (profile[i] -
+                      0.5 * (profile[i - static_cast<std::size_t>(d)] + profile[i + static_cast<std::size_t>(d)]));
+  }
+  std::vector<int> peaks;
+  std::vector<double> heights;
+  for (int x = d + 1; x < w - d - 1; ++x) {
+    const auto i = static_cast<std::size_t>(x);
+    if (line[i] > 0.0 && line[i] >= line[i - 1] && line[i] > line[i + 1]) {
+      peaks.push_back(x);
+      heights.push_back(line[i]);
+    }
+  }
+  const auto expected = static_cast<std::size_t>(std::max(3.0, w / pitch_px));
+  std::vector<double> sorted = heights;
+  std::sort(sorted.rbegin(), sorted.rend());
+  typical = sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, expected / 2)];
+  const int half = std::max(4, static_cast<int>(std::floor(0.5 * pitch_px)) - 1);
+  std::vector<std::uint8_t> use(static_cast<std::size_t>(2 * half + 1), 1);
+  std::vector<TickMark> ticks;
+  for (std::size_t j = 0; j < peaks.size(); ++j) {
+    if (heights[j] < 0.3 * typical) continue;
+    const int x = peaks[j];
+    if (x - half < 0 || x + half >= w) continue;
+    LineFitRequest rq;
+    rq.profile = std::span<const double>(profile.data() + (x - half), use.size());
+    rq.use = use;
+    rq.first_column = x - half;
+    rq.polarity = polarity;
+    rq.centre_guess_px = x;
+    rq.sigma_guess_px = 0.6;
+    const LineFitResult fit = fit_line_profile(rq);
+    if (!fit.converged || std::abs(fit.params.centre_px - x) > 1.5) continue;
+    TickMark t;
+    t.x_px = fit.params.centre_px;
+    t.sd_px = fit.centre_sd_px;
+    t.width_px = fit.params.sigma_px;
+    ticks.push_back(t);
+  }
+  return ticks;
+}
+
+double median_width_px(const std::vector<TickMark>& ticks) {
+  std::vector<double> widths;
+  for (const TickMark& t : ticks) widths.push_back(t.width_px);
+  return median(widths);
+}
+
+// Lines much wider than the median (the pointer crossing the tick rows) or much narrower
+// are not ticks.
+bool is_tick_width(const TickMark& t, double median_sigma_px) {
+  return t.width_px <= 2.0 * median_sigma_px + 0.2 && t.width_px >= 0.4 * median_sigma_px;
+}
+
+// Median distance between neighbouring tick-wide lines, 0 with fewer than four.
+double median_spacing_px(const std::vector<TickMark>& ticks) {
+  const double sigma = median_width_px(ticks);
+  std::vector<double> spacings;
+  const TickMark* previous = nullptr;
+  for (const TickMark& t : ticks) {
+    if (!is_tick_width(t, sigma)) continue;
+    if (previous != nullptr) spacings.push_back(t.x_px - previous->x_px);
+    previous = &t;
+  }
+  return spacings.size() >= 4 ? median(spacings) : 0.0;
+}
+
 }  // namespace
 
 std::string_view name(ZeroSource source) {
@@ -253,50 +330,17 @@ ScaleCalibration calibrate_scale(const cv::Mat& frame, const ScaleCalibrationOpt
     throw InputError("scale calibration: the tick rows show no regular comb of tick marks");
   }
 
-  // Candidate ticks: local maxima of the polarity-signed high-passed band profile.
+  // Candidate ticks, then the pitch from their spacing: the autocorrelation's lag is
+  // only a start, since with sub-pixel-sharp ticks under distortion a multiple of the
+  // pitch can correlate better than the pitch itself (seen: 29.4 px for a 15.6 px comb).
   const std::vector<double> profile = band_profile(frame, cal.tick_rows);
   const int w = frame.cols;
-  const int d = std::max(2, static_cast<int>(std::lround(0.5 * pitch0)));
-  const double sign = options.polarity == Polarity::dark ? -1.0 : 1.0;
-  std::vector<double> line(static_cast<std::size_t>(w), 0.0);
-  for (int x = d; x < w - d; ++x) {
-    const auto i = static_cast<std::size_t>(x);
-    line[i] = sign * (profile[i] -
-                      0.5 * (profile[i - static_cast<std::size_t>(d)] + profile[i + static_cast<std::size_t>(d)]));
-  }
-  std::vector<int> peaks;
-  std::vector<double> heights;
-  for (int x = d + 1; x < w - d - 1; ++x) {
-    const auto i = static_cast<std::size_t>(x);
-    if (line[i] > 0.0 && line[i] >= line[i - 1] && line[i] > line[i + 1]) {
-      peaks.push_back(x);
-      heights.push_back(line[i]);
-    }
-  }
-  const auto expected = static_cast<std::size_t>(std::max(3.0, w / pitch0));
-  std::vector<double> sorted = heights;
-  std::sort(sorted.rbegin(), sorted.rend());
-  const double typical = sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, expected / 2)];
-  const int half = std::max(4, static_cast<int>(std::floor(0.5 * pitch0)) - 1);
-  std::vector<std::uint8_t> use(static_cast<std::size_t>(2 * half + 1), 1);
-  for (std::size_t j = 0; j < peaks.size(); ++j) {
-    if (heights[j] < 0.3 * typical) continue;
-    const int x = peaks[j];
-    if (x - half < 0 || x + half >= w) continue;
-    LineFitRequest rq;
-    rq.profile = std::span<const double>(profile.data() + (x - half), use.size());
-    rq.use = use;
-    rq.first_column = x - half;
-    rq.polarity = options.polarity;
-    rq.centre_guess_px = x;
-    rq.sigma_guess_px = 0.6;
-    const LineFitResult fit = fit_line_profile(rq);
-    if (!fit.converged || std::abs(fit.params.centre_px - x) > 1.5) continue;
-    TickMark t;
-    t.x_px = fit.params.centre_px;
-    t.sd_px = fit.centre_sd_px;
-    t.width_px = fit.params.sigma_px;
-    cal.ticks.push_back(t);
+  double typical = 0.0;
+  cal.ticks = find_tick_marks(profile, pitch0, options.polarity, typical);
+  const double spacing = median_spacing_px(cal.ticks);
+  if (spacing >= options.min_pitch_px && std::abs(spacing / pitch0 - 1.0) > 0.2) {
+    pitch0 = spacing;
+    cal.ticks = find_tick_marks(profile, pitch0, options.polarity, typical);
   }
   cal.ticks_found = static_cast<int>(cal.ticks.size());
   if (cal.ticks.size() < 5) {
@@ -306,12 +350,10 @@ ScaleCalibration calibrate_scale(const cv::Mat& frame, const ScaleCalibrationOpt
   }
 
   // Wide lines (the pointer crossing the tick rows) and odd widths are not ticks.
-  std::vector<double> widths;
-  for (const TickMark& t : cal.ticks) widths.push_back(t.width_px);
-  cal.tick_sigma_px = median(widths);
+  cal.tick_sigma_px = median_width_px(cal.ticks);
   int not_ticks = 0;
   for (TickMark& t : cal.ticks) {
-    t.used = t.width_px <= 2.0 * cal.tick_sigma_px + 0.2 && t.width_px >= 0.4 * cal.tick_sigma_px;
+    t.used = is_tick_width(t, cal.tick_sigma_px);
     not_ticks += t.used ? 0 : 1;
   }
 
@@ -335,8 +377,8 @@ ScaleCalibration calibrate_scale(const cv::Mat& frame, const ScaleCalibrationOpt
     const double limit = std::max(0.05, 4.0 * 1.4826 * median(deviations));
     bool changed = false;
     for (TickMark& t : cal.ticks) {
-      const bool keep = t.width_px <= 2.0 * cal.tick_sigma_px + 0.2 && t.width_px >= 0.4 * cal.tick_sigma_px &&
-                        std::abs(t.x_px - (fit.zero + fit.pitch * t.index)) <= limit;
+      const bool keep =
+          is_tick_width(t, cal.tick_sigma_px) && std::abs(t.x_px - (fit.zero + fit.pitch * t.index)) <= limit;
       changed = changed || keep != t.used;
       t.used = keep;
     }
@@ -344,6 +386,20 @@ ScaleCalibration calibrate_scale(const cv::Mat& frame, const ScaleCalibrationOpt
   }
   if (fit.pitch <= 0.0) {
     throw InputError("scale calibration: the tick marks do not fit a linear scale");
+  }
+  // Two ticks on one increment: the pitch found is not the comb's (a proposal from it
+  // would label every reading wrong, with small residuals nowhere to warn).
+  for (std::size_t a = 0; a < cal.ticks.size(); ++a) {
+    for (std::size_t b = a + 1; b < cal.ticks.size(); ++b) {
+      if (cal.ticks[a].used && cal.ticks[b].used && cal.ticks[a].index == cal.ticks[b].index) {
+        char text[256];
+        std::snprintf(text, sizeof text,
+                      "scale calibration: the ticks at %.1f px and %.1f px fall on one increment of the %.2f px "
+                      "pitch found, so that pitch is not the comb's; check the tick rows (scale.tick_rows) and focus",
+                      cal.ticks[a].x_px, cal.ticks[b].x_px, fit.pitch);
+        throw InputError(text);
+      }
+    }
   }
 
   // Long ticks: the top row of each tick's vertical line; every 5th reaches higher.

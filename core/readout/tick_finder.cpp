@@ -150,4 +150,50 @@ int find_ticks(std::span<const double> profile, const TickFinderOptions& options
   return n;
 }
 
+PitchCheck check_pitch(std::span<const FoundTick> ticks, std::span<const double> sharpness,
+                       std::span<const std::uint8_t> usable) {
+  // Each decided by a majority of at least four neighbour pairs, so that a speck of dust
+  // or a tick under the pointer does not decide it.
+  constexpr int kMinPairs = 4;
+  constexpr double kBetweenShare = 0.5;  // an unlabelled line this sharp next to its neighbours is a tick
+  constexpr double kMargin = 0.25;       // of the spacing, next to each tick (its own flanks, JPEG ringing)
+  const auto n = static_cast<int>(sharpness.size());
+  auto usable_column = [&](int x) {
+    return usable.empty() ||
+           (x >= 0 && x < static_cast<int>(usable.size()) && usable[static_cast<std::size_t>(x)] != 0);
+  };
+  auto peak_near = [&](double centre) {
+    double best = 0.0;
+    const auto c = static_cast<int>(std::lround(centre));
+    for (int x = std::max(c - 1, 0); x <= std::min(c + 1, n - 1); ++x)
+      best = std::max(best, sharpness[static_cast<std::size_t>(x)]);
+    return best;
+  };
+  int pairs = 0;
+  int with_line_between = 0;
+  int skipping = 0;
+  for (std::size_t k = 1; k < ticks.size(); ++k) {
+    const double a = ticks[k - 1].fit.params.centre_px;
+    const double b = ticks[k].fit.params.centre_px;
+    const int step = ticks[k].label - ticks[k - 1].label;
+    ++pairs;
+    skipping += step > 1 ? 1 : 0;
+    if (step != 1) continue;
+    const double margin = kMargin * (b - a);
+    const double level = kBetweenShare * std::min(peak_near(a), peak_near(b));
+    bool line = false;
+    for (int x = std::max(static_cast<int>(std::ceil(a + margin)), 1);
+         x <= std::min(static_cast<int>(std::floor(b - margin)), n - 2) && !line; ++x) {
+      const auto i = static_cast<std::size_t>(x);
+      line = usable_column(x) && sharpness[i] >= level && sharpness[i] >= sharpness[i - 1] &&
+             sharpness[i] >= sharpness[i + 1];
+    }
+    with_line_between += line ? 1 : 0;
+  }
+  if (pairs < kMinPairs) return PitchCheck::consistent;
+  if (2 * with_line_between > pairs) return PitchCheck::multiple;
+  if (2 * skipping > pairs) return PitchCheck::fraction;
+  return PitchCheck::consistent;
+}
+
 }  // namespace gyrod::core::readout

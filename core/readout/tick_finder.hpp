@@ -39,4 +39,18 @@ void tick_sharpness(std::span<const double> profile, PixelRange columns, Polarit
 int find_ticks(std::span<const double> profile, const TickFinderOptions& options, std::span<FoundTick> out,
                std::span<double> scratch);
 
+/// What the found ticks say about the configured pitch that numbered them.
+enum class PitchCheck : std::uint8_t {
+  consistent,
+  multiple,  ///< a tick-like line between most neighbours: the comb's pitch is a fraction of it
+  fraction,  ///< most steps between found ticks skip labels: the configured pitch is a fraction of the comb's
+};
+
+/// Checks `ticks` (find_ticks' output, left to right) against the comb they came from:
+/// `sharpness` is tick_sharpness() of the same profile (find_ticks leaves it in its
+/// scratch), `usable` as in the options. Either contradiction means the readings would
+/// be labelled on another scale than the display's, with small residuals to hide it.
+[[nodiscard]] PitchCheck check_pitch(std::span<const FoundTick> ticks, std::span<const double> sharpness,
+                                     std::span<const std::uint8_t> usable);
+
 }  // namespace gyrod::core::readout

@@ -92,6 +92,7 @@ void TickScale::reset() {
   pitch_ratio_ = kNaN;
   frames_learned_ = 0;
   refining_ = false;
+  labelling_contradicted_ = false;
   for (auto& s : band_sum_) std::fill(s.begin(), s.end(), 0.0);
   std::fill(band_count_.begin(), band_count_.end(), 0);
   const bool rows_ok =
@@ -143,7 +144,7 @@ void TickScale::update(const cv::Mat& frame, std::span<const std::uint8_t> usabl
           const int saved_count = tick_count_;
           const TickGeometryFit saved_fit = fit_;
           build_reference();
-          if (state_ != TickScaleState::ready) {  // keep the first frame's reference
+          if (state_ != TickScaleState::ready && !labelling_contradicted_) {  // keep the first frame's reference
             ticks_ = saved_ticks_;
             tick_count_ = saved_count;
             fit_ = saved_fit;
@@ -224,6 +225,27 @@ void TickScale::build_reference() {
     state_ = TickScaleState::failed;
     reason_ = "fewer than 5 ticks in the tick rows (set scale.tick_rows to rows that show every tick)";
     return;
+  }
+  // The labelling against the comb: a pitch that numbers every second tick (or every
+  // tick twice) gives a map as smooth as the right one, on the wrong scale.
+  switch (check_pitch(std::span<const FoundTick>(found_.data(), static_cast<std::size_t>(found)), scratch_,
+                      reference_usable_)) {
+    case PitchCheck::consistent:
+      break;
+    case PitchCheck::multiple:
+      state_ = TickScaleState::failed;
+      labelling_contradicted_ = true;
+      reason_ =
+          "the tick rows show a tick between every two that scale.px_per_incr spaces: the configured pitch is a "
+          "multiple of the display's; no reading until [scale] is corrected (gyroctl calibrate-scale)";
+      return;
+    case PitchCheck::fraction:
+      state_ = TickScaleState::failed;
+      labelling_contradicted_ = true;
+      reason_ =
+          "the ticks are further apart than scale.px_per_incr says (most steps skip a tick): the configured pitch "
+          "is a fraction of the display's; no reading until [scale] is corrected (gyroctl calibrate-scale)";
+      return;
   }
 
   // 2. The ones that look like the others (the eyepiece rim dims and cuts ticks).

@@ -77,6 +77,9 @@ class TickScale {
   /// `reference_frames` frames are averaged: its error is common to every reading made
   /// through it, and the refined map's error patterns do not describe it.
   [[nodiscard]] bool provisional() const { return refining_; }
+  /// The ticks seen contradict the configured pitch (failed): a reading through [scale]
+  /// would be on another scale than the display's, so there is none (no linear fallback).
+  [[nodiscard]] bool labelling_contradicted() const { return labelling_contradicted_; }
   /// Why the scale is not ready (empty when it is).
   [[nodiscard]] std::string_view reason() const;
 
@@ -161,6 +164,7 @@ class TickScale {
   std::vector<double> reference_sharpness_;
   std::vector<double> sharpness_;
   int frames_learned_ = 0;
+  bool labelling_contradicted_ = false;
   bool refining_ = false;  // averaging the first frames for the refined reference
 
   ColumnProfile band_profile_;  // one band (learning) or the whole tick rows (tracking)

@@ -81,6 +81,34 @@ TEST(ScaleCalibration, GivenTickRowsAreUsed) {
   EXPECT_NEAR(cal.scale.zero_px, 320.0, 0.01);
 }
 
+TEST(ScaleCalibration, APitchMultipleThatCorrelatesBetterIsNotTaken) {
+  // An eyepiece's barrel distortion about an off-centre point (the trust bench's
+  // distortion scene, seed 44): with sub-pixel-sharp ticks the comb's autocorrelation
+  // peaked at 29.4 px, nearly twice the 15.6 px pitch, and the proposal numbered two
+  // ticks per increment. The neighbours' spacing gives the pitch.
+  auto scene = scene_preset("clean");
+  scene.distortion.k1 = -0.02426;
+  scene.distortion.centre_dx_px = 31.945;
+  scene.distortion.centre_dy_px = 1.795;
+  scene.eyepiece.radius_px = 247.913;
+  scene.eyepiece.centre_dx_px = -10.992;
+  scene.eyepiece.centre_dy_px = 11.731;
+  scene.eyepiece.edge_sigma_px = 3.165;
+  scene.eyepiece.rim_vignetting = 0.32;
+  const ScaleCalibration cal = calibrate_scale(render_at(scene, 370.0), {});
+  EXPECT_NEAR(cal.scale.px_per_incr, scene.scale.px_per_incr, 0.02 * scene.scale.px_per_incr);
+  EXPECT_NEAR(cal.scale.zero_px, scene.scale.zero_px, 1.0);
+  EXPECT_LT(cal.residual_rms_px, 1.0);
+  EXPECT_GE(cal.ticks_used, 25);
+  for (std::size_t a = 0; a < cal.ticks.size(); ++a) {
+    for (std::size_t b = a + 1; b < cal.ticks.size(); ++b) {
+      if (cal.ticks[a].used && cal.ticks[b].used) {
+        EXPECT_NE(cal.ticks[a].index, cal.ticks[b].index);
+      }
+    }
+  }
+}
+
 TEST(ScaleCalibration, NoTicksOrBadFramesThrow) {
   auto scene = scene_preset("clean");
   scene.tick_depth = 0.0;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -182,6 +183,37 @@ TEST(TickScale, TheConfiguredZeroLabelsTheTicks) {
   ASSERT_TRUE(r.ok()) << name(r.status);
   EXPECT_NEAR(r.position_incr, 2.0, kTickCleanTolerancePx / scene.scale.px_per_incr);
   EXPECT_NEAR(run.readout.tick_scale().zero_offset_px(), 0.4 * scene.scale.px_per_incr, 0.02);
+}
+
+TEST(TickScale, APitchThatLabelsAnotherScaleGivesNoReading) {
+  // [scale].px_per_incr twice or half the display's: the walk numbers every second tick
+  // (or each tick twice) and the map fits as well as the right one. The ticks between
+  // (or the skipped labels) give it away: no reading, and no linear fallback through
+  // that pitch. A pitch a few per cent off only seeds the walk: it reads.
+  const auto scene = scene_preset("clean");
+  struct Case {
+    double factor;
+    bool contradicted;
+  };
+  for (const Case c : {Case{2.0, true}, Case{0.5, true}, Case{3.0, true}, Case{1.04, false}, Case{0.96, false}}) {
+    auto config = config_for(scene, ScaleMode::ticks);
+    config.scale.px_per_incr = c.factor * scene.scale.px_per_incr;
+    Camera run(scene, config);
+    PointerReading r;
+    for (int i = 0; i < config.shift.reference_frames + 2; ++i) r = run.at(scene, 2.0, 0.0);
+    EXPECT_EQ(run.readout.tick_scale().labelling_contradicted(), c.contradicted)
+        << c.factor << " state " << name(run.readout.tick_scale().state()) << " ticks "
+        << run.readout.tick_scale().reference_ticks() << " reason " << run.readout.tick_scale().reason() << " pos "
+        << r.position_incr << " mode " << name(r.scale_mode);
+    if (c.contradicted) {
+      EXPECT_EQ(r.status, ReadoutStatus::no_scale) << c.factor;
+      EXPECT_TRUE(std::isnan(r.position_incr)) << c.factor;
+      EXPECT_NE(run.readout.tick_scale().reason().find("scale.px_per_incr"), std::string_view::npos) << c.factor;
+    } else {
+      ASSERT_TRUE(r.ok()) << c.factor << ": " << name(r.status);
+      EXPECT_NEAR(r.position_incr, 2.0, kTickCleanTolerancePx / scene.scale.px_per_incr) << c.factor;
+    }
+  }
 }
 
 }  // namespace
