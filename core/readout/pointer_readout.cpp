@@ -274,6 +274,7 @@ void PointerReadout::process(const cv::Mat& frame, PointerReading& out) {
 void PointerReadout::convert(PointerReading& out) const {
   if (config_.scale.mode == ScaleMode::ticks && tick_scale_.labelling_contradicted()) {
     // The ticks contradict [scale]'s pitch: the linear scale from it would be as wrong.
+    out.scale_mode = ScaleMode::ticks;
     out.status = ReadoutStatus::no_scale;
     out.candidate_px = out.position_px;
     out.position_px = out.position_incr = out.sigma_px = out.sigma_incr = PointerReading::kNaN;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numeric>
 #include <string>
@@ -229,6 +230,33 @@ double median_spacing_px(const std::vector<TickMark>& ticks) {
   return spacings.size() >= 4 ? median(spacings) : 0.0;
 }
 
+// Numbers the used ticks (left to right) from `reference` outwards, one local spacing at
+// a time: under an eyepiece's distortion the pitch changes across the image, and dividing
+// by one pitch would put two ticks near the rim on one increment. A line much closer to
+// its neighbour than the pitch is not a tick of the comb (dust).
+void index_by_walk(std::vector<TickMark>& ticks, std::size_t reference, double pitch_px) {
+  ticks[reference].index = 0;
+  const auto n = static_cast<std::ptrdiff_t>(ticks.size());
+  for (const std::ptrdiff_t step : {std::ptrdiff_t{1}, std::ptrdiff_t{-1}}) {
+    double local_pitch = pitch_px;
+    auto last = static_cast<std::ptrdiff_t>(reference);
+    for (std::ptrdiff_t j = last + step; j >= 0 && j < n; j += step) {
+      TickMark& t = ticks[static_cast<std::size_t>(j)];
+      if (!t.used) continue;
+      const TickMark& previous = ticks[static_cast<std::size_t>(last)];
+      const double dx = std::abs(t.x_px - previous.x_px);
+      if (dx < 0.6 * local_pitch) {
+        t.used = false;
+        continue;
+      }
+      const int labels = std::max(1, static_cast<int>(std::lround(dx / local_pitch)));
+      t.index = previous.index + static_cast<int>(step) * labels;
+      local_pitch = 0.7 * local_pitch + 0.3 * dx / labels;
+      last = j;
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view name(ZeroSource source) {
@@ -357,28 +385,34 @@ ScaleCalibration calibrate_scale(const cv::Mat& frame, const ScaleCalibrationOpt
     not_ticks += t.used ? 0 : 1;
   }
 
-  // Robust fit of x = a + p k: indices from the current pitch, refit, drop outliers.
-  std::size_t reference = 0;
+  // Robust fit of x = a + p k: indices by walking from the tick nearest the centre,
+  // refit, drop outliers (the indices stay: a tick dropped is not renumbered).
+  std::size_t reference = cal.ticks.size();
   for (std::size_t j = 0; j < cal.ticks.size(); ++j) {
-    if (std::abs(cal.ticks[j].x_px - 0.5 * w) < std::abs(cal.ticks[reference].x_px - 0.5 * w)) reference = j;
+    if (cal.ticks[j].used && (reference == cal.ticks.size() ||
+                              std::abs(cal.ticks[j].x_px - 0.5 * w) < std::abs(cal.ticks[reference].x_px - 0.5 * w))) {
+      reference = j;
+    }
   }
-  double pitch = pitch0;
+  if (reference == cal.ticks.size()) {
+    throw InputError("scale calibration: no line in the tick rows has a tick's width");
+  }
+  index_by_walk(cal.ticks, reference, pitch0);
+  std::vector<std::uint8_t> numbered(cal.ticks.size());
+  for (std::size_t j = 0; j < cal.ticks.size(); ++j) numbered[j] = cal.ticks[j].used ? 1 : 0;
   LineFitOfScale fit;
   for (int iteration = 0; iteration < 6; ++iteration) {
-    const double x_ref = iteration == 0 ? cal.ticks[reference].x_px : fit.zero;
-    for (TickMark& t : cal.ticks) t.index = static_cast<int>(std::lround((t.x_px - x_ref) / pitch));
     fit = fit_scale(cal.ticks);
     if (fit.pitch <= 0.0) break;
-    pitch = fit.pitch;
     std::vector<double> deviations;
     for (const TickMark& t : cal.ticks) {
       if (t.used) deviations.push_back(std::abs(t.x_px - (fit.zero + fit.pitch * t.index)));
     }
     const double limit = std::max(0.05, 4.0 * 1.4826 * median(deviations));
     bool changed = false;
-    for (TickMark& t : cal.ticks) {
-      const bool keep =
-          is_tick_width(t, cal.tick_sigma_px) && std::abs(t.x_px - (fit.zero + fit.pitch * t.index)) <= limit;
+    for (std::size_t j = 0; j < cal.ticks.size(); ++j) {
+      TickMark& t = cal.ticks[j];
+      const bool keep = numbered[j] != 0 && std::abs(t.x_px - (fit.zero + fit.pitch * t.index)) <= limit;
       changed = changed || keep != t.used;
       t.used = keep;
     }

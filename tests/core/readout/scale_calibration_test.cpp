@@ -109,6 +109,32 @@ TEST(ScaleCalibration, APitchMultipleThatCorrelatesBetterIsNotTaken) {
   }
 }
 
+TEST(ScaleCalibration, StrongDistortionNumbersEveryTickOnce) {
+  // k1 = +-0.1 about a point 40 px off centre: the pitch changes by a tenth across the
+  // image, and numbering by one pitch put two ticks near the rim on one increment (seen
+  // on the trust bench). Numbered neighbour to neighbour, each increment has one tick
+  // and the zero is where the display has it.
+  for (const double k1 : {0.1, -0.1}) {
+    for (const double dx : {40.0, -40.0}) {
+      auto scene = scene_preset("clean");
+      scene.distortion.k1 = k1;
+      scene.distortion.centre_dx_px = dx;
+      scene.distortion.centre_dy_px = -25.0;
+      scene.eyepiece.radius_px = 270.0;
+      const ScaleCalibration cal = calibrate_scale(render_at(scene, 250.0), {});
+      EXPECT_GE(cal.ticks_used, 15) << k1 << " " << dx;
+      EXPECT_NEAR(cal.scale.zero_px, scene.scale.zero_px, 0.5 * scene.scale.px_per_incr) << k1 << " " << dx;
+      for (std::size_t a = 0; a < cal.ticks.size(); ++a) {
+        for (std::size_t b = a + 1; b < cal.ticks.size(); ++b) {
+          if (cal.ticks[a].used && cal.ticks[b].used) {
+            EXPECT_LT(cal.ticks[a].index, cal.ticks[b].index) << k1 << " " << dx;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(ScaleCalibration, NoTicksOrBadFramesThrow) {
   auto scene = scene_preset("clean");
   scene.tick_depth = 0.0;
