@@ -54,8 +54,10 @@ bool ProcessingLoop::begin(MeasurementKind kind, const MeasurementMetadata& meta
   r.info.started_utc = utc_iso8601(std::chrono::system_clock::now());
   r.info.context = measurement_context(config_, pipeline_.capture_metadata());
   annotate(r.info, stamped(metadata));
-  // Frames lost from here on count, whether or not a good frame follows them.
-  if (const auto lost = pipeline_.source_frames_lost()) r.lost_at_start = *lost;
+  // Frames lost after the last frame processed count, whether or not a good frame
+  // follows them. Not the capture's live count: it runs ahead of the queue, and frames
+  // it lost behind frames still queued for this measurement belong to it.
+  r.lost_at_start = source_frames_lost_;
   MeasurementSetup setup{r.info, config_.fit.of(kind), config_.fit.target_sigma_incr, config_.fit.robust};
   pipeline_.begin_measurement(setup);
   if (journal_ != nullptr) journal_->open(r.info);
@@ -189,7 +191,6 @@ void ProcessingLoop::on_frame(PipelineFrame& frame) {
   }
   if (running_) {
     Running& r = *running_;
-    if (r.lost_at_start < 0) r.lost_at_start = frame.source_frames_lost;
     ++r.frames;
     r.lost = std::max(r.lost, frame.source_frames_lost - r.lost_at_start);
     r.last_t_s = record.t_s;

@@ -82,7 +82,7 @@ class ProcessingLoop {
   struct Running {
     MeasurementInfo info;
     std::int64_t frames = 0;
-    std::int64_t lost_at_start = -1;  ///< source_frames_lost at the first frame
+    std::int64_t lost_at_start = 0;  ///< source_frames_lost at the last frame before the start
     std::int64_t lost = 0;
     std::optional<double> last_t_s;
     std::chrono::steady_clock::time_point last_frame_at;  ///< when the latest frame was processed
