@@ -286,6 +286,11 @@ void MeasurementPipeline::fill_fit(FrameRecord& record) const {
     record.fit.state_reason.assign(
         "acquiring: the tick scale's reference is averaged over the measurement's first frames; the fit starts "
         "with it, these readings converted again");
+  } else if (readout_.tick_scale().labelling_contradicted()) {
+    // No reading will come until [scale] is corrected: the fit waits for nothing else.
+    record.fit.state_reason.assign(
+        "acquiring: no readings: the ticks contradict [scale]'s pitch (scale_reason says how; gyroctl "
+        "calibrate-scale proposes one)");
   }
 }
 

@@ -417,11 +417,21 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
       const auto& gf = ts.geometry_fit();
       const double x = true_map.band_column(sign * truth_b, pointer_rows, last_shift_px);
       out.map_error_at_mean_incr = sign * ts.label_at(x) - truth_b;
-      char text[256];
-      std::snprintf(text, sizeof text, "map %s ticks %d used %d rej %d rms mean %.4f tilt %.4f px scatter %.2f/%.2f",
-                    std::string(gyrod::core::readout::name(gf.model)).c_str(), ts.reference_ticks(),
-                    gf.observations_used, gf.observations_rejected, gf.mean_residual_rms_px, gf.tilt_residual_rms_px,
-                    gf.mean_scatter_ratio, gf.tilt_scatter_ratio);
+      // The fitted map against the true one at the true mean, in the tick rows (where the
+      // ticks are measured) and in the pointer rows (where the map is extrapolated to), px.
+      const auto tick_rows = pair->readout.tick_rows();
+      const double j_true = sign * truth_b;
+      const double in_tick_rows_px =
+          gf.geometry.band_column(j_true, tick_rows) - true_map.band_column(j_true, tick_rows);
+      const double in_pointer_rows_px =
+          gf.geometry.band_column(j_true, pointer_rows) - true_map.band_column(j_true, pointer_rows);
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "at mean: tick rows %+.4f px, pointer rows %+.4f px | map %s ticks %d used %d rej %d rms mean %.4f "
+                    "tilt %.4f px scatter %.2f/%.2f",
+                    in_tick_rows_px, in_pointer_rows_px, std::string(gyrod::core::readout::name(gf.model)).c_str(),
+                    ts.reference_ticks(), gf.observations_used, gf.observations_rejected, gf.mean_residual_rms_px,
+                    gf.tilt_residual_rms_px, gf.mean_scatter_ratio, gf.tilt_scatter_ratio);
       out.diag_text = text;
     }
   }

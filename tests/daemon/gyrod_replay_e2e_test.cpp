@@ -251,6 +251,32 @@ TEST_F(ShippedGyrod, FramesWithoutAPointerSayWhyAndCarryNoPosition) {
   EXPECT_EQ(frames, 101);
 }
 
+TEST_F(ShippedGyrod, APitchTheTicksContradictGivesNoNumberAndSaysWhy) {
+  // [scale] from another camera: px_per_incr twice the display's. The ticks between
+  // give it away; no position, no linear fallback through the wrong pitch, and every
+  // FRAME and the log say why.
+  sim::SimulationParams params;
+  params.timing.duration_s = 4.0;
+  render_image_sequence(dir_ / "seq", params);
+  sim::SceneParams configured = params.scene;
+  configured.scale.px_per_incr *= 2.0;
+  const std::string config = write_config(dir_.path(), configured);
+  ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout"}, {},
+                     dir_ / "gyrod");
+  ASSERT_EQ(gyrod.wait(60s), 0) << gyrod.stderr_text();
+  EXPECT_THAT(gyrod.stderr_text(), HasSubstr("error: scale: the tick rows show a tick between"));
+  int frames = 0;
+  for (const auto& r : parse_ndjson(gyrod.stdout_text())) {
+    if (r.at("class") != "FRAME") continue;
+    ++frames;
+    EXPECT_FALSE(r.contains("position")) << r.dump();
+    EXPECT_EQ(r.value("reason", ""), "no_scale") << r.dump();
+    EXPECT_THAT(r.value("scale_reason", ""), HasSubstr("scale.px_per_incr")) << r.dump();
+    EXPECT_THAT(r.value("state_reason", ""), HasSubstr("contradict")) << r.dump();
+  }
+  EXPECT_EQ(frames, 101);
+}
+
 TEST_F(ShippedGyrod, ABadReplayIsNamedAndNothingIsMeasured) {
   fs::create_directories(dir_ / "empty");
   sim::SimulationParams params;
