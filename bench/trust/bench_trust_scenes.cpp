@@ -326,7 +326,9 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
   true_params[0] = scene.scale.zero_px;
   true_params[1] = scene.scale.px_per_incr;
   true_params[3] = 0.5 * scene.width_px + scene.distortion.centre_dx_px;
-  true_params[4] = 0.5 * scene.height_px + scene.distortion.centre_dy_px;
+  // The simulator's image row r has its centre at y = r + 0.5 (sim/display_renderer_warped.cpp),
+  // gyrod's at y = r.
+  true_params[4] = 0.5 * scene.height_px + scene.distortion.centre_dy_px - 0.5;
   true_params[5] = scene.distortion.k1;
   true_params[6] = scene.distortion.k2;
   const gyrod::core::readout::TickGeometry true_map(true_params, 0.0,

@@ -257,6 +257,58 @@ void index_by_walk(std::vector<TickMark>& ticks, std::size_t reference, double p
   }
 }
 
+// Sharp lines in one row: local extrema of the sharp part, of the ticks' sign, at least
+// `level` deep.
+int lines_in_row(const cv::Mat& frame, int y, double sign, double level) {
+  const auto h = sharp_part(band_profile(frame, {y, y + 1}));
+  int lines = 0;
+  for (std::size_t x = 1; x + 1 < h.size(); ++x) {
+    const double v = sign * h[x];
+    if (v >= level && v >= sign * h[x - 1] && v > sign * h[x + 1]) ++lines;
+  }
+  return lines;
+}
+
+// Drops rows at the top and bottom of [top, bottom) that lack ticks the middle rows show.
+// Under distortion the display's lines bend: the comb's edge rows hold the ticks only
+// near the image's middle or sides, and a tick missing rows at one end of the band has
+// its band centre moved by its tilt times their offset (seen: 0.006 px in the pointer
+// rows, 2-3x the map's sigma). A couple of lines may be missing anywhere (the pointer
+// crossing the rows, a tick fading at the eyepiece's rim).
+void trim_partial_rows(const cv::Mat& frame, int& top, int& bottom) {
+  constexpr int kMissingAllowed = 2;
+  if (bottom - top < 8) return;
+  const int middle = (top + bottom) / 2;
+  const auto h = sharp_part(band_profile(frame, {middle, middle + 1}));
+  double dark = 0.0;
+  double bright = 0.0;
+  for (double v : h) {
+    dark = std::max(dark, -v);
+    bright = std::max(bright, v);
+  }
+  const double sign = dark >= bright ? -1.0 : 1.0;
+  std::vector<double> peaks;
+  for (std::size_t x = 1; x + 1 < h.size(); ++x) {
+    const double v = sign * h[x];
+    if (v > 0.0 && v >= sign * h[x - 1] && v > sign * h[x + 1]) peaks.push_back(v);
+  }
+  std::sort(peaks.rbegin(), peaks.rend());
+  if (peaks.size() < 8) return;
+  // Half the depth of a typical tick: the strongest eighth of the peaks are surely ticks.
+  const double level = 0.5 * peaks[peaks.size() / 16];
+  int most = 0;
+  for (int y = top; y < bottom; ++y) most = std::max(most, lines_in_row(frame, y, sign, level));
+  const int needed = most - kMissingAllowed;
+  const int original_top = top;
+  const int original_bottom = bottom;
+  while (top < bottom && lines_in_row(frame, top, sign, level) < needed) ++top;
+  while (bottom > top && lines_in_row(frame, bottom - 1, sign, level) < needed) --bottom;
+  if (bottom - top < 4) {  // no core of full rows: keep what the comb said
+    top = original_top;
+    bottom = original_bottom;
+  }
+}
+
 }  // namespace
 
 std::string_view name(ZeroSource source) {
@@ -328,6 +380,7 @@ PixelRange find_tick_rows(const cv::Mat& frame, double min_pitch_px, double max_
   while (top < bottom - 1 && row_score(top) < limit) ++top;
   while (bottom < frame.rows && row_score(bottom) >= limit) ++bottom;
   while (bottom > top + 1 && row_score(bottom - 1) < limit) --bottom;
+  trim_partial_rows(frame, top, bottom);
   return {top, bottom};
 }
 

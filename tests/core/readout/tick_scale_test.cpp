@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/readout/pointer_readout.hpp"
+#include "core/readout/tick_geometry.hpp"
 #include "tests/core/readout/sim_frames.hpp"
 
 namespace gyrod::core::readout {
@@ -213,6 +214,40 @@ TEST(TickScale, APitchThatLabelsAnotherScaleGivesNoReading) {
       ASSERT_TRUE(r.ok()) << c.factor << ": " << name(r.status);
       EXPECT_NEAR(r.position_incr, 2.0, kTickCleanTolerancePx / scene.scale.px_per_incr) << c.factor;
     }
+  }
+}
+
+TEST(TickScale, TheTickRowsHoldEveryTickUnderDistortion) {
+  // Pincushion distortion about a point off centre bends the display's lines: the comb's
+  // edge rows hold the ticks only near the image's sides. Rows in which ticks are missing
+  // moved those ticks' band centres by their tilt, and the map, extrapolated to the
+  // pointer rows through the tilts, 0.004-0.015 px off with a sigma of 0.002 (7 sigma).
+  auto scene = scene_preset("clean");
+  scene.distortion.k1 = 0.08;
+  scene.distortion.centre_dx_px = -30.0;
+  scene.distortion.centre_dy_px = 20.0;
+  Camera run(scene, config_for(scene, ScaleMode::ticks));
+  for (int i = 0; i < run.readout.config().shift.reference_frames + 2; ++i) (void)run.at(scene, 2.0 + 0.02 * i, 0.0);
+  const TickScale& ticks = run.readout.tick_scale();
+  ASSERT_EQ(ticks.state(), TickScaleState::ready);
+  // The short ticks span display rows [165, 215); bent, fewer rows hold them all.
+  EXPECT_GE(run.readout.tick_rows().begin, scene.short_tick_top_px);
+  EXPECT_LE(run.readout.tick_rows().end, scene.tick_bottom_px);
+  // The map in the pointer rows against the scene's (the simulator's row r is centred
+  // at y = r + 0.5, gyrod's at y = r).
+  GeometryVector truth_params = GeometryVector::Zero();
+  truth_params[0] = scene.scale.zero_px;
+  truth_params[1] = scene.scale.px_per_incr;
+  truth_params[3] = 0.5 * scene.width_px + scene.distortion.centre_dx_px;
+  truth_params[4] = 0.5 * scene.height_px + scene.distortion.centre_dy_px - 0.5;
+  truth_params[5] = scene.distortion.k1;
+  const TickGeometry truth(truth_params, 0.0, 0.5 * std::hypot(scene.width_px, scene.height_px));
+  const PixelRange pointer_rows{scene.pointer_top_px, scene.pointer_bottom_px};
+  for (const double j : {-6.0, 0.0, 3.0, 6.0}) {
+    const double error_px =
+        ticks.geometry_fit().geometry.band_column(j, pointer_rows) - truth.band_column(j, pointer_rows);
+    const double sigma_px = ticks.map_sigma_incr(j) * scene.scale.px_per_incr;
+    EXPECT_LT(std::abs(error_px), 3.0 * sigma_px) << "j " << j << ": " << error_px << " px, sigma " << sigma_px;
   }
 }
 
