@@ -221,6 +221,16 @@ void MeasurementPipeline::fill_reading(const capture::Frame& frame, FrameRecord&
   if (readout_.config().scale.mode == core::readout::ScaleMode::ticks) {
     record.scale_reason = readout_.tick_scale().reason();
   }
+  if (!pointer_rows_reported_ && reading_.ok()) {
+    pointer_rows_reported_ = true;
+    const auto used = readout_.pointer_rows();
+    if (used.begin != config_.pointer.rows[0] || used.end != config_.pointer.rows[1]) {
+      log::info(
+          "pointer: read in rows [%d, %d) of pointer.rows = [%d, %d]: the rows at the ends do not hold the pointer "
+          "(bent by the optics' distortion, or beyond its length)",
+          used.begin, used.end, config_.pointer.rows[0], config_.pointer.rows[1]);
+    }
+  }
   const core::readout::TickScale& ticks = readout_.tick_scale();
   if (ticks.state() == core::readout::TickScaleState::ready) {
     record.scale_model = core::readout::name(ticks.geometry_fit().model);
@@ -302,6 +312,7 @@ void MeasurementPipeline::begin_measurement(const MeasurementSetup& setup) {
   readout_.reset();
   if (capture_) capture_->set_decode_rows({});  // the first frame whole: its tick rows may be searched
   scale_checked_ = false;
+  pointer_rows_reported_ = false;
 }
 
 FitFields MeasurementPipeline::end_measurement() {

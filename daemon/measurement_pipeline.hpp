@@ -77,9 +77,10 @@ class MeasurementPipeline final : public Pipeline {
   std::optional<core::fit::IncrementalFitter> fitter_;
   std::optional<double> first_timestamp_s_;
   FitFeed feed_;
-  bool scale_checked_ = false;  ///< the tick scale's labelling was logged for this measurement
-  bool band_decode_ = true;     ///< MJPEG: decode only the readout's rows (GYROD_MJPEG_DECODE)
-  int wrong_size_cols_ = -1;    ///< the frame size last reported as unreadable
+  bool scale_checked_ = false;          ///< the tick scale's labelling was logged for this measurement
+  bool pointer_rows_reported_ = false;  // once per measurement: the rows the pointer is read in
+  bool band_decode_ = true;             ///< MJPEG: decode only the readout's rows (GYROD_MJPEG_DECODE)
+  int wrong_size_cols_ = -1;            ///< the frame size last reported as unreadable
   int wrong_size_rows_ = -1;
 };
 

@@ -333,14 +333,13 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
   true_params[6] = scene.distortion.k2;
   const gyrod::core::readout::TickGeometry true_map(true_params, 0.0,
                                                     0.5 * std::hypot(scene.width_px, scene.height_px));
-  const gyrod::core::readout::PixelRange pointer_rows{scene.pointer_top_px, scene.pointer_bottom_px};
   const double sign = scene.scale.sign;
   double last_shift_px = 0.0;
   auto observe = [&](Chain& chain, ChainResult& out, const gyrod::sim::SimulatedFrame& frame, double readout_us) {
     ++out.frames;
     if (g_diag && chain.reading.ok() && std::isfinite(chain.reading.position_incr)) {
       const double x = chain.reading.position_px;
-      const double u_true_map = sign * true_map.label_at(x, pointer_rows, frame.display_shift_px);
+      const double u_true_map = sign * true_map.label_at(x, chain.readout.pointer_rows(), frame.display_shift_px);
       last_shift_px = frame.display_shift_px;
       out.map_error_sum_incr += chain.reading.position_incr - u_true_map;
       out.pointer_error_sum_incr += u_true_map - frame.true_position_incr;
@@ -417,6 +416,7 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
     if (g_diag) {
       const auto& ts = pair->readout.tick_scale();
       const auto& gf = ts.geometry_fit();
+      const auto pointer_rows = pair->readout.pointer_rows();  // as read: the rows that hold the pointer
       const double x = true_map.band_column(sign * truth_b, pointer_rows, last_shift_px);
       out.map_error_at_mean_incr = sign * ts.label_at(x) - truth_b;
       // The fitted map against the true one at the true mean, in the tick rows (where the

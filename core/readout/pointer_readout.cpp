@@ -37,6 +37,7 @@ bool covers(PixelRange outer, PixelRange inner) {
 
 PointerReadout::PointerReadout(const ReadoutConfig& config) : config_(config) {
   validate(config_);
+  configured_pointer_rows_ = config_.pointer_rows;
   sigma_px_ = config_.tuning.pointer_sigma_px;
   search_.set_template(sigma_px_);
 }
@@ -90,6 +91,8 @@ fit::SystematicField PointerReadout::scale_error_field() const {
 }
 
 void PointerReadout::reset() {
+  config_.pointer_rows = configured_pointer_rows_;
+  pointer_rows_checked_ = false;
   tracking_ = false;
   width_ = 0;
   height_ = 0;
@@ -256,6 +259,15 @@ void PointerReadout::process(const cv::Mat& frame, PointerReading& out) {
     out = PointerReading{};
     acquire(frame, out);
     out.mode = was_tracking ? ReadoutMode::reacquired : ReadoutMode::acquired;
+  }
+  if (out.ok() && !pointer_rows_checked_) {
+    pointer_rows_checked_ = true;
+    if (fit_pointer_rows_to_pointer(frame, out.position_px)) {
+      tick_scale_.set_pointer_rows(config_.pointer_rows);
+      out = PointerReading{};
+      acquire(frame, out);
+      out.mode = ReadoutMode::acquired;
+    }
   }
   if (out.ok()) {
     learn_width(out.width_px);
@@ -557,6 +569,55 @@ void PointerReadout::judge(PointerReading& out, const LineFitResult& fit) const 
   // Pooled residual variance: a per-frame estimate from ~10 degrees of freedom scatters
   // by +-45 %; an outlier frame keeps its own, larger one.
   out.sigma_px = fit.centre_sd_unit_px * std::sqrt(noise_variance_for(out.ground, fit.residual_variance));
+}
+
+bool PointerReadout::fit_pointer_rows_to_pointer(const cv::Mat& frame, double pointer_px) {
+  // Rows at the ends of the band in which the pointer is missing (or only partly there)
+  // would move the band's reading by the line's tilt times their offset: the map is
+  // evaluated over all the rows, the pointer's profile only holds the rows it is in.
+  // Seen under barrel distortion with pointer.rows set to the pointer's length: 0.013 px
+  // (8e-4 incr) at 6 incr from zero, growing with the distance from the centre.
+  constexpr double kPresentShare = 0.5;  // a row holds the pointer if its dip reaches this share of the median
+  constexpr int kBendMarginRows = 2;     // the ends bend along the swing too (~0.6 rows for k1 = 0.1)
+  const PixelRange rows = config_.pointer_rows;
+  const int n = rows.size();
+  const auto c = static_cast<int>(std::lround(pointer_px));
+  const int half = static_cast<int>(std::ceil(3.0 * sigma_px_)) + 2;
+  if (n < 12 || c - half - 1 < valid_.begin || c + half + 1 >= valid_.end) return false;
+  const double sign = config_.polarity == Polarity::dark ? 1.0 : -1.0;
+  std::array<double, 3 * kMaxFitColumns> dips{};  // per row
+  if (n > static_cast<int>(dips.size())) return false;
+  const int checked = n;
+  for (int i = 0; i < checked; ++i) {
+    const auto* row = frame.ptr<std::uint8_t>(rows.begin + i);
+    const double centre = (row[c - 1] + row[c] + row[c + 1]) / 3.0;
+    const double ground = (row[c - half - 1] + row[c - half] + row[c - half + 1] + row[c + half - 1] + row[c + half] +
+                           row[c + half + 1]) /
+                          6.0;
+    dips[static_cast<std::size_t>(i)] = sign * (ground - centre);
+  }
+  std::array<double, 3 * kMaxFitColumns> sorted = dips;
+  const auto mid = sorted.begin() + checked / 2;
+  std::nth_element(sorted.begin(), mid, sorted.begin() + checked);
+  const double median_dip = *mid;
+  // The row-to-row scatter of the dip: a pointer too faint to tell rows apart changes nothing.
+  double diff2 = 0.0;
+  for (int i = 1; i < checked; ++i) {
+    const double d = dips[static_cast<std::size_t>(i)] - dips[static_cast<std::size_t>(i - 1)];
+    diff2 += d * d;
+  }
+  const double row_noise = std::sqrt(0.5 * diff2 / std::max(1, checked - 1));
+  if (!(median_dip > 6.0 * row_noise)) return false;
+  int top = 0;
+  while (top < checked && dips[static_cast<std::size_t>(top)] < kPresentShare * median_dip) ++top;
+  int bottom = checked;
+  while (bottom > top && dips[static_cast<std::size_t>(bottom - 1)] < kPresentShare * median_dip) --bottom;
+  if (top == 0 && bottom == n) return false;
+  if (top > 0) top += kBendMarginRows;
+  if (bottom < n) bottom -= kBendMarginRows;
+  if (bottom - top < n / 2) return false;  // most of the band without the pointer: not this frame's to decide
+  config_.pointer_rows = {rows.begin + top, rows.begin + bottom};
+  return true;
 }
 
 void PointerReadout::learn_width(double width_px) {

@@ -65,6 +65,10 @@ class PointerReadout {
   [[nodiscard]] const TickScale& tick_scale() const { return tick_scale_; }
   /// The tick rows in use (configured, or found in the measurement's first frame; empty: none).
   [[nodiscard]] PixelRange tick_rows() const { return tick_rows_; }
+  /// The rows the pointer is read in: pointer.rows, less the rows at either end that the
+  /// measurement's first reading showed without the pointer (a distorting eyepiece bends
+  /// its ends into the configured rows), less a margin for the bend along the swing.
+  [[nodiscard]] PixelRange pointer_rows() const { return config_.pointer_rows; }
   /// The systematic sigma (increments) of a position read at `position_incr`: the scale
   /// map's own uncertainty; 0 in linear mode (a fixed scale is exact by definition), NaN
   /// while the tick scale is not ready.
@@ -109,8 +113,11 @@ class PointerReadout {
   /// Fills window_use_ (and window_shape_) for a fit in `window`; returns the share of clipped pixels.
   double prepare_window(const cv::Mat& frame, PixelRange window, FitGround ground);
   [[nodiscard]] int fit_half_width() const;
+  bool fit_pointer_rows_to_pointer(const cv::Mat& frame, double pointer_px);
 
-  ReadoutConfig config_;
+  ReadoutConfig config_;  // pointer_rows: those read in (see pointer_rows())
+  PixelRange configured_pointer_rows_{};
+  bool pointer_rows_checked_ = false;
   PixelRange valid_{};  // usable columns
   int width_ = 0;
   int height_ = 0;

@@ -66,6 +66,8 @@ class TickScale {
   void configure(const TickScaleSetup& setup, int width, int height);
   /// A new measurement: learns the reference again; the shift restarts at zero.
   void reset();
+  /// The rows the pointer is read in changed (PointerReadout::pointer_rows): where the map is evaluated.
+  void set_pointer_rows(PixelRange rows) { setup_.pointer_rows = rows; }
 
   /// One frame (CV_8UC1, the caller checked its size). `usable` marks, per column, what
   /// may be used (0 for the pointer's columns when it crosses the tick rows; empty: all).

@@ -251,5 +251,37 @@ TEST(TickScale, TheTickRowsHoldEveryTickUnderDistortion) {
   }
 }
 
+TEST(TickScale, ThePointerIsReadInTheRowsThatHoldIt) {
+  // Barrel distortion about a point above the centre: the pointer's lower end bends up
+  // out of pointer.rows (set to its length, as a surveyor would). Read over all the rows
+  // but converted as if it filled them, it was 8e-4 incr off at 6 incr from zero (the
+  // line's tilt times the missing rows' offset). The readout drops such end rows.
+  auto scene = scene_preset("clean");
+  scene.distortion.k1 = -0.0937;
+  scene.distortion.centre_dx_px = -23.6;
+  scene.distortion.centre_dy_px = -28.2;
+  Camera run(scene, config_for(scene, ScaleMode::ticks));
+  for (int i = 0; i < run.readout.config().shift.reference_frames + 5; ++i)
+    (void)run.at(scene, 4.0 * std::sin(0.2 * i), 0.0);
+  EXPECT_EQ(run.readout.pointer_rows().begin, scene.pointer_top_px);
+  EXPECT_LT(run.readout.pointer_rows().end, scene.pointer_bottom_px);
+  EXPECT_GT(run.readout.pointer_rows().size(), (scene.pointer_bottom_px - scene.pointer_top_px) * 9 / 10);
+  for (const double u : {-6.0, -3.0, 3.0, 6.0}) {
+    double sum = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const PointerReading r = run.at(scene, u + 0.05 * k, 0.0);
+      ASSERT_TRUE(r.ok()) << u << ": " << name(r.status);
+      sum += r.position_incr - (u + 0.05 * k);
+    }
+    EXPECT_LT(std::abs(sum / 4.0), 3e-4) << "u " << u;
+  }
+  // Undistorted, the pointer fills pointer.rows: they stay.
+  const auto clean = scene_preset("clean");
+  Camera straight(clean, config_for(clean, ScaleMode::ticks));
+  for (int i = 0; i < 3; ++i) (void)straight.at(clean, 1.0, 0.0);
+  EXPECT_EQ(straight.readout.pointer_rows().begin, clean.pointer_top_px);
+  EXPECT_EQ(straight.readout.pointer_rows().end, clean.pointer_bottom_px);
+}
+
 }  // namespace
 }  // namespace gyrod::core::readout
