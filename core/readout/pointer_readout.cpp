@@ -587,8 +587,7 @@ bool PointerReadout::fit_pointer_rows_to_pointer(const cv::Mat& frame, double po
   const double sign = config_.polarity == Polarity::dark ? 1.0 : -1.0;
   std::array<double, 3 * kMaxFitColumns> dips{};  // per row
   if (n > static_cast<int>(dips.size())) return false;
-  const int checked = n;
-  for (int i = 0; i < checked; ++i) {
+  for (int i = 0; i < n; ++i) {
     const auto* row = frame.ptr<std::uint8_t>(rows.begin + i);
     const double centre = (row[c - 1] + row[c] + row[c + 1]) / 3.0;
     const double ground = (row[c - half - 1] + row[c - half] + row[c - half + 1] + row[c + half - 1] + row[c + half] +
@@ -597,20 +596,20 @@ bool PointerReadout::fit_pointer_rows_to_pointer(const cv::Mat& frame, double po
     dips[static_cast<std::size_t>(i)] = sign * (ground - centre);
   }
   std::array<double, 3 * kMaxFitColumns> sorted = dips;
-  const auto mid = sorted.begin() + checked / 2;
-  std::nth_element(sorted.begin(), mid, sorted.begin() + checked);
+  const auto mid = sorted.begin() + n / 2;
+  std::nth_element(sorted.begin(), mid, sorted.begin() + n);
   const double median_dip = *mid;
   // The row-to-row scatter of the dip: a pointer too faint to tell rows apart changes nothing.
   double diff2 = 0.0;
-  for (int i = 1; i < checked; ++i) {
+  for (int i = 1; i < n; ++i) {
     const double d = dips[static_cast<std::size_t>(i)] - dips[static_cast<std::size_t>(i - 1)];
     diff2 += d * d;
   }
-  const double row_noise = std::sqrt(0.5 * diff2 / std::max(1, checked - 1));
+  const double row_noise = std::sqrt(0.5 * diff2 / std::max(1, n - 1));
   if (!(median_dip > 6.0 * row_noise)) return false;
   int top = 0;
-  while (top < checked && dips[static_cast<std::size_t>(top)] < kPresentShare * median_dip) ++top;
-  int bottom = checked;
+  while (top < n && dips[static_cast<std::size_t>(top)] < kPresentShare * median_dip) ++top;
+  int bottom = n;
   while (bottom > top && dips[static_cast<std::size_t>(bottom - 1)] < kPresentShare * median_dip) --bottom;
   if (top == 0 && bottom == n) return false;
   if (top > 0) top += kBendMarginRows;
