@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <numeric>
 #include <string>
 
@@ -381,7 +380,7 @@ PixelRange find_tick_rows(const cv::Mat& frame, double min_pitch_px, double max_
   while (top < bottom - 1 && row_score(top) < limit) ++top;
   while (bottom < frame.rows && row_score(bottom) >= limit) ++bottom;
   while (bottom > top + 1 && row_score(bottom - 1) < limit) --bottom;
-  if (std::getenv("NOTRIM") == nullptr) trim_partial_rows(frame, top, bottom);
+  trim_partial_rows(frame, top, bottom);
   return {top, bottom};
 }
 

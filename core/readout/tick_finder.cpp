@@ -17,9 +17,13 @@ constexpr double kSearchPitches = 0.3;
 // Missing ticks stepped over before a walk ends.
 constexpr int kMaxSkips = 2;
 
+bool usable(std::span<const std::uint8_t> usable_columns, int x) {
+  return usable_columns.empty() || (x >= 0 && static_cast<std::size_t>(x) < usable_columns.size() &&
+                                    usable_columns[static_cast<std::size_t>(x)] != 0);
+}
+
 bool usable(const TickFinderOptions& o, int x) {
-  return o.usable.empty() ||
-         (x >= 0 && static_cast<std::size_t>(x) < o.usable.size() && o.usable[static_cast<std::size_t>(x)] != 0);
+  return usable(o.usable, x);
 }
 
 struct Walker {
@@ -151,17 +155,13 @@ int find_ticks(std::span<const double> profile, const TickFinderOptions& options
 }
 
 PitchCheck check_pitch(std::span<const FoundTick> ticks, std::span<const double> sharpness,
-                       std::span<const std::uint8_t> usable) {
+                       std::span<const std::uint8_t> usable_columns) {
   // Each decided by a majority of at least four neighbour pairs, so that a speck of dust
   // or a tick under the pointer does not decide it.
   constexpr int kMinPairs = 4;
   constexpr double kBetweenShare = 0.5;  // an unlabelled line this sharp next to its neighbours is a tick
   constexpr double kMargin = 0.25;       // of the spacing, next to each tick (its own flanks, JPEG ringing)
   const auto n = static_cast<int>(sharpness.size());
-  auto usable_column = [&](int x) {
-    return usable.empty() ||
-           (x >= 0 && x < static_cast<int>(usable.size()) && usable[static_cast<std::size_t>(x)] != 0);
-  };
   auto peak_near = [&](double centre) {
     double best = 0.0;
     const auto c = static_cast<int>(std::lround(centre));
@@ -185,7 +185,7 @@ PitchCheck check_pitch(std::span<const FoundTick> ticks, std::span<const double>
     for (int x = std::max(static_cast<int>(std::ceil(a + margin)), 1);
          x <= std::min(static_cast<int>(std::floor(b - margin)), n - 2) && !line; ++x) {
       const auto i = static_cast<std::size_t>(x);
-      line = usable_column(x) && sharpness[i] >= level && sharpness[i] >= sharpness[i - 1] &&
+      line = usable(usable_columns, x) && sharpness[i] >= level && sharpness[i] >= sharpness[i - 1] &&
              sharpness[i] >= sharpness[i + 1];
     }
     with_line_between += line ? 1 : 0;
