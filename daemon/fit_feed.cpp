@@ -18,6 +18,8 @@ void FitFeed::reset(core::fit::IncrementalFitter& fitter) {
   samples_ = 0;
   scale_generation_ = -1;
   field_set_ = false;
+  doubt_set_ = false;
+  fitter.set_outside_doubt({});
   fitter.set_systematic_sigma_incr(0.0);
   fitter.set_systematic_field({});
 }
@@ -40,6 +42,14 @@ bool FitFeed::add(const core::readout::PointerReadout& readout, const core::read
     return false;
   }
   if (!held_.empty()) add_held(readout, fitter);
+  if (!doubt_set_ && reading.scale_mode == core::readout::ScaleMode::linear &&
+      readout.config().scale.mode == core::readout::ScaleMode::ticks) {
+    // Once a measurement holds such readings, its fit is of them: the doubt stays.
+    doubt_set_ = true;
+    fitter.set_outside_doubt(
+        "the ticks could not confirm the linear [scale] the readings go through (scale_reason says why): its error "
+        "is in no sigma; scale.mode = \"linear\" accepts it");
+  }
   fitter.add_sample(t_s, reading.position_incr, sigma_incr);
   update_systematic_sigma(readout, fitter);
   return true;

@@ -9,6 +9,10 @@
 // own normal equations, so that its curvature over the swing enters with the fit's
 // leverage (large while less than a period is seen). The map's sigma at the running mean
 // is the fallback while there is no field.
+// Readings through the linear [scale] while scale.mode is "ticks" (the tick scale could
+// not be built from what the camera shows) are a scale nothing checked: the fitter is
+// told so (set_outside_doubt) and the measurement stays "suspect", never "converged",
+// unless the surveyor says the linear scale is meant (scale.mode = "linear").
 
 #include <cstddef>
 #include <cstdint>
@@ -53,6 +57,7 @@ class FitFeed {
   std::int64_t samples_ = 0;
   int scale_generation_ = -1;  ///< the map whose field the fitter has (-1: none yet)
   bool field_set_ = false;
+  bool doubt_set_ = false;  ///< the fitter was told the readings' scale is unchecked
 };
 
 }  // namespace gyrod::daemon

@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,6 +46,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "codec/png_codec.hpp"
 #include "config/config.hpp"
 #include "core/error.hpp"
 #include "core/fit/incremental_fitter.hpp"
@@ -71,6 +73,7 @@ constexpr double kConvergedZ = 5.0;     // no frame `converged` with |z| > 5
 constexpr double kBandIncr = 1e-3;      // time until the running mean stays within +-1e-3
 constexpr int kRunsPerInstrument = 10;  // shadowed pointer: seeds sharing one instrument's shape
 bool g_diag = false;                    // --diag: per-run error decomposition on stderr
+std::string g_dump_dir;                 // --dump-first-frame DIR: each run's first frame as PNG
 
 // ---- gyrod's chain ----------------------------------------------------------------------
 
@@ -295,13 +298,24 @@ gyrod::config::MeasurementKind kind_of(Signal s) {
   return s == Signal::gyro ? gyrod::config::MeasurementKind::gyro : gyrod::config::MeasurementKind::tape_zero;
 }
 
-RunResult run_one(const SimulationParams& params, Signal signal, bool keep_converged) {
+RunResult run_one(const SimulationParams& params, Signal signal, bool keep_converged, const std::string& run_name) {
   gyrod::sim::MeasurementSimulator simulator(params);
   const auto& scene = params.scene;
   const double truth_b = params.signal.mean_incr;
   cv::Mat image;
   auto first = simulator.next();
   simulator.render(*first, image);
+  if (!g_dump_dir.empty()) {
+    std::vector<std::uint8_t> png;
+    gyrod::codec::encode_png_grey(image, png);
+    const std::string path = g_dump_dir + "/" + run_name + ".png";
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (f == nullptr || std::fwrite(png.data(), 1, png.size(), f) != png.size() || std::fclose(f) != 0) {
+      std::fprintf(stderr, "bench_trust_scenes: cannot write %s: %s\n", path.c_str(), std::strerror(errno));
+    } else {
+      std::fprintf(stderr, "bench_trust_scenes: first frame of %s in %s\n", run_name.c_str(), path.c_str());
+    }
+  }
 
   RunResult r;
   const gyrod::core::readout::ScaleConfig true_scale{scene.scale.zero_px, scene.scale.px_per_incr, scene.scale.sign};
@@ -427,13 +441,17 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
           gf.geometry.band_column(j_true, tick_rows) - true_map.band_column(j_true, tick_rows);
       const double in_pointer_rows_px =
           gf.geometry.band_column(j_true, pointer_rows) - true_map.band_column(j_true, pointer_rows);
-      char text[320];
+      char text[480];
       std::snprintf(text, sizeof text,
+                    "scale %s%s%s tick rows %d-%d pointer rows %d-%d | "
                     "at mean: tick rows %+.4f px, pointer rows %+.4f px | map %s ticks %d used %d rej %d rms mean %.4f "
                     "tilt %.4f px scatter %.2f/%.2f",
-                    in_tick_rows_px, in_pointer_rows_px, std::string(gyrod::core::readout::name(gf.model)).c_str(),
-                    ts.reference_ticks(), gf.observations_used, gf.observations_rejected, gf.mean_residual_rms_px,
-                    gf.tilt_residual_rms_px, gf.mean_scatter_ratio, gf.tilt_scatter_ratio);
+                    std::string(gyrod::core::readout::name(ts.state())).c_str(), ts.reason().empty() ? "" : ": ",
+                    std::string(ts.reason()).c_str(), tick_rows.begin, tick_rows.end, pointer_rows.begin,
+                    pointer_rows.end, in_tick_rows_px, in_pointer_rows_px,
+                    std::string(gyrod::core::readout::name(gf.model)).c_str(), ts.reference_ticks(),
+                    gf.observations_used, gf.observations_rejected, gf.mean_residual_rms_px, gf.tilt_residual_rms_px,
+                    gf.mean_scatter_ratio, gf.tilt_scatter_ratio);
       out.diag_text = text;
     }
   }
@@ -611,6 +629,7 @@ void usage() {
       "  --duration-scale F  shorten the runs for development (default 1: 900 s gyro, 300 s tape zero)\n"
       "  --holdout           the hold-out set (other seeds and display geometry): report it separately\n"
       "  --diag              per run on stderr: the final mean's error split into the map's and the pointer's\n"
+      "  --dump-first-frame DIR  each run's first frame as DIR/<scene>-<signal>-seed<K>.png\n"
       "examples:\n"
       "  bench_trust_scenes                                     # the full table (hours on 2 cores)\n"
       "  bench_trust_scenes --seeds 4 --scenes step,drift --duration-scale 0.3\n"
@@ -657,6 +676,8 @@ Options parse(int argc, char** argv) {
       o.threads = std::max(1, std::atoi(value().c_str()));
     } else if (k == "--diag") {
       g_diag = true;
+    } else if (k == "--dump-first-frame") {
+      g_dump_dir = value();
     } else if (k == "--holdout") {
       o.holdout = true;
     } else if (k == "--list") {
@@ -729,7 +750,8 @@ int main(int argc, char** argv) {
       parallel_for(o.seeds, o.threads, [&](int i) {
         try {
           const SimulationParams params = draw_scene(scene, signal, o.first_seed + i, o.holdout, o.duration_scale);
-          results[static_cast<std::size_t>(i)] = run_one(params, signal, per_instrument);
+          results[static_cast<std::size_t>(i)] = run_one(
+              params, signal, per_instrument, scene + "-" + name(signal) + "-seed" + std::to_string(o.first_seed + i));
           if (g_diag) {
             for (const ChainResult* c :
                  {&results[static_cast<std::size_t>(i)].surveyor, &results[static_cast<std::size_t>(i)].truth}) {

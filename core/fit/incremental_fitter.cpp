@@ -66,6 +66,12 @@ void IncrementalFitter::set_systematic_sigma_incr(double sigma_incr) {
   systematic_sigma_incr_ = sigma_incr;
 }
 
+void IncrementalFitter::set_outside_doubt(std::string_view reason) {
+  const std::size_t n = std::min(reason.size(), outside_doubt_.size() - 1);
+  std::copy_n(reason.data(), n, outside_doubt_.data());
+  outside_doubt_[n] = '\0';
+}
+
 void IncrementalFitter::set_systematic_field(const SystematicField& field) {
   field_ = field;
   if (field_.empty()) field_sigma_incr_ = 0.0;
@@ -703,7 +709,8 @@ void IncrementalFitter::apply_checks(bool was_suspect) {
   const bool run = determined && rejections_.active();
   const bool chi2 = determined && have_residual_check_ && chi2_failing_;
   const bool white = determined && have_residual_check_ && whiteness_failing_;
-  if (run || chi2 || white) {
+  const bool doubted = determined && outside_doubt_[0] != '\0';
+  if (run || chi2 || white || doubted) {
     estimate_.state = FitState::suspect;
     estimate_.time_to_target_s.reset();
     const double sigma_b = estimate_.mean_incr ? estimate_.mean_incr->sigma : 0.0;
@@ -717,12 +724,15 @@ void IncrementalFitter::apply_checks(bool was_suspect) {
                     "suspect: residuals %.2g x the readout's sigma (chi2/dof %.3g >= %.3g): the model does not fit "
                     "the data (camera drifting? a step?); sigma_b %.2e incr",
                     std::sqrt(*c.chi2_per_dof), *c.chi2_per_dof, config_.suspect_chi2_per_dof, sigma_b);
-    } else {
+    } else if (white) {
       set_criterion(estimate_,
                     "suspect: residuals correlated beyond %.3g s: block means scatter %.3g x white noise, x%.2g per 4x "
                     "longer blocks (camera drifting? a step?); sigma_b %.2e incr (x%.2f: a lower bound)",
                     c.block_s.value_or(0.0), c.block_variance_ratio.value_or(0.0), residual_check_.growth.value_or(0.0),
                     sigma_b, c.sigma_inflation);
+    } else {
+      // The fit's own checks pass; the doubt is about what the readings stand for.
+      set_criterion(estimate_, "suspect: %.180s; sigma_b %.2e incr", outside_doubt_.data(), sigma_b);
     }
   }
   const bool suspect = estimate_.state == FitState::suspect;

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "core/fit/bin_means.hpp"
@@ -73,6 +74,12 @@ class IncrementalFitter {
   /// equations and sigma_b's systematic part is the hypot of set_systematic_sigma_incr's
   /// term and the field's. An empty field removes it. Copies; allocates nothing.
   void set_systematic_field(const SystematicField& field);
+  /// A doubt from outside the fit: the readings come through something nothing checked
+  /// (a scale the ticks could not confirm, ...), so no fit of them, however good, is to be
+  /// signed. While set, a determined estimate is "suspect" with this reason (never
+  /// "converged"), from the next estimate on; an empty text clears it. Copies into fixed
+  /// storage (truncated); allocates nothing.
+  void set_outside_doubt(std::string_view reason);
   /// The field's part of sigma_b at the last estimate (0 without a field).
   [[nodiscard]] double field_sigma_incr() const { return field_sigma_incr_; }
 
@@ -198,6 +205,7 @@ class IncrementalFitter {
   bool whiteness_failing_ = false;
   RejectionRuns rejections_;
   bool suspect_announced_ = false;  ///< a "suspect" event went out (not for a rejected run alone)
+  FitText outside_doubt_{};         ///< set_outside_doubt's reason; empty: none
   double systematic_sigma_incr_ = 0.0;
   SystematicField field_;
   double field_sigma_incr_ = 0.0;

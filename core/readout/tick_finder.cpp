@@ -129,15 +129,25 @@ int find_ticks(std::span<const double> profile, const TickFinderOptions& options
   if (!(strongest > 0.0)) return 0;
   Walker walker{profile, scratch, options, kPeakShare * strongest};
 
-  // The zero tick: the tick nearest the configured zero (within half a pitch, else the
-  // nearest one at all; the caller checks how far it is from zero_px).
+  // The walk starts at the tick nearest the configured zero that fits as a tick: label by
+  // label outwards, so that one tick the fit cannot take (JPEG ringing on a line sharper
+  // than a pixel) is stepped over like any other, not the end of the scale. Its label
+  // counts pitches from zero_px (the caller checks how far the zero tick is from it).
   const double pitch = options.nominal_pitch_px;
   FoundTick zero;
-  int x = walker.peak_in(options.zero_hint_px - 0.5 * pitch, options.zero_hint_px + 0.5 * pitch);
-  for (int reach = 1; x < 0 && reach < 40; ++reach) {
-    x = walker.peak_in(options.zero_hint_px - (0.5 + reach) * pitch, options.zero_hint_px + (0.5 + reach) * pitch);
+  bool started = false;
+  for (int reach = 0; !started && reach < 40; ++reach) {
+    for (const int k : {-reach, reach}) {
+      const double centre = options.zero_hint_px + k * pitch;
+      const int x = walker.peak_in(centre - 0.5 * pitch, centre + 0.5 * pitch);
+      if (x >= 0 && walker.fit(x, pitch, zero)) {
+        started = true;
+        break;
+      }
+      if (reach == 0) break;
+    }
   }
-  if (x < 0 || !walker.fit(x, pitch, zero)) return 0;
+  if (!started) return 0;
   zero.label = static_cast<int>(std::lround((zero.fit.params.centre_px - options.zero_hint_px) / pitch));
 
   std::array<FoundTick, kMaxTicks> left{};

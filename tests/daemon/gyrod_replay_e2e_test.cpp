@@ -277,6 +277,54 @@ TEST_F(ShippedGyrod, APitchTheTicksContradictGivesNoNumberAndSaysWhy) {
   EXPECT_EQ(frames, 101);
 }
 
+TEST_F(ShippedGyrod, TicksThatCannotConfirmTheScaleGiveASuspectMeanNeverAConvergedOne) {
+  // scale.mode "ticks" (the default), but the ticks cannot be used (here: scale.tick_rows
+  // on rows without ticks; in the hold-out JPEG scene it was a zero tick the finder could
+  // not fit): the readings go through the linear [scale], which nothing checked. A
+  // surveyed [scale] 0.002 px off had given a converged mean 20 sigma off. The mean is
+  // still given, with the reason it is not to be signed; never "converged".
+  GYROD_SKIP_UNDER_TSAN("1250 frames for the fit's verdict; the replay above runs gyrod's threads");
+  sim::SimulationParams params;
+  sim::apply_signal_preset(params, "tape-zero");
+  params.timing.duration_s = 100.0;
+  params.timing.fps = 12.5;
+  params.seed = 13;
+  render_image_sequence(dir_ / "seq", params);
+  const std::string config = write_config(dir_.path(), params.scene, "[measurement]\nkind = \"tape-zero\"\n");
+  {
+    std::string text = testing::read_file(config);
+    const std::size_t at = text.find("[scale]\n");
+    ASSERT_NE(at, std::string::npos) << text;
+    text.insert(at + 8, "tick_rows = [400, 440]\n");
+    std::ofstream(config) << text;
+  }
+  ChildProcess gyrod(kShipped, {"--config", config, "--replay", dir_ / "seq", "--speed", "max", "--stdout"}, {},
+                     dir_ / "gyrod");
+  ASSERT_EQ(gyrod.wait(120s), 0) << gyrod.stderr_text();
+  const auto records = parse_ndjson(gyrod.stdout_text());
+  int suspect = 0;
+  for (const auto& r : records) {
+    if (r.at("class") != "FRAME") continue;
+    EXPECT_NE(r.at("state"), "converged") << r.dump();
+    if (r.contains("position")) {
+      EXPECT_EQ(r.value("scale", ""), "linear") << r.dump();
+      EXPECT_THAT(r.value("scale_reason", ""), HasSubstr("fewer than 5 ticks")) << r.dump();
+    }
+    if (r.at("state") == "suspect") {
+      ++suspect;
+      EXPECT_THAT(r.value("state_reason", ""), HasSubstr("the ticks could not confirm the linear [scale]")) << r.dump();
+    }
+  }
+  EXPECT_GT(suspect, 100);
+  const json& summary = records.back();
+  ASSERT_EQ(summary.at("class"), "SUMMARY");
+  EXPECT_EQ(summary.at("state"), "suspect") << summary.dump();
+  EXPECT_THAT(summary.value("state_reason", ""), HasSubstr("scale.mode = \"linear\" accepts it"));
+  ASSERT_TRUE(summary.contains("mean")) << summary.dump();
+  EXPECT_LT(std::abs(summary.at("mean").get<double>() - params.signal.mean_incr),
+            5.0 * summary.at("mean_sigma").get<double>());
+}
+
 TEST_F(ShippedGyrod, ABadReplayIsNamedAndNothingIsMeasured) {
   fs::create_directories(dir_ / "empty");
   sim::SimulationParams params;

@@ -297,6 +297,29 @@ TEST(FitChecks, TheSystematicPartAddsInQuadratureAndDecidesConvergence) {
   EXPECT_THROW(f.set_systematic_sigma_incr(std::nan("")), InputError);
 }
 
+TEST(FitChecks, AnOutsideDoubtKeepsTheFitSuspectWithItsReason) {
+  // Clean data through a scale nothing checked (FitFeed sets it): the fit's own checks
+  // pass, and still it is not to be signed. Cleared, the same data converge.
+  const Series s = make_series(testing::tape_zero_spec(200.0, 0.002, 42));
+  const double truth = OscillationModel::paper_tape_zero().mean_incr;
+  IncrementalFitter f(FitConfig::defaults_for(MeasurementKind::tape_zero));
+  f.set_outside_doubt("the readings' scale is unchecked");
+  const Trace t = run_with_sigma(f, s, 0.002, truth);
+  EXPECT_LT(t.last_converged_s, 0.0) << "converged through a doubted scale";
+  EXPECT_GT(t.suspect_frames, 0);
+  EXPECT_THAT(t.first_suspect_reason, StartsWith("suspect: the readings' scale is unchecked; sigma_b "));
+  ASSERT_FALSE(t.events.empty());
+  EXPECT_EQ(t.events.front().kind, FitEventKind::suspect);
+  const FitEstimate summary = f.final_summary();
+  EXPECT_EQ(summary.state, FitState::suspect);
+  ASSERT_TRUE(summary.mean_incr);
+  EXPECT_LT(std::abs(testing::z(*summary.mean_incr, truth)), 4.0) << "the mean is still given";
+
+  f.set_outside_doubt({});
+  f.add_sample(s.t_s.back() + 0.04, s.u_incr.back(), 0.002);
+  EXPECT_EQ(f.estimate().state, FitState::converged) << f.estimate().criterion_text();
+}
+
 // The scale map's error as a field over u (systematic_field.hpp): a constant pattern is
 // the map's sigma at the mean, a pure scale error is taken up by the amplitude, and a
 // curved one moves b as much as the same pattern added to the readings does.
