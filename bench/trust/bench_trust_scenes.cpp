@@ -445,13 +445,13 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
       std::snprintf(text, sizeof text,
                     "scale %s%s%s tick rows %d-%d pointer rows %d-%d | "
                     "at mean: tick rows %+.4f px, pointer rows %+.4f px | map %s ticks %d used %d rej %d rms mean %.4f "
-                    "tilt %.4f px scatter %.2f/%.2f",
+                    "tilt %.4f px scatter %.2f/%.2f extra %.4f/%.4f px",
                     std::string(gyrod::core::readout::name(ts.state())).c_str(), ts.reason().empty() ? "" : ": ",
                     std::string(ts.reason()).c_str(), tick_rows.begin, tick_rows.end, pointer_rows.begin,
                     pointer_rows.end, in_tick_rows_px, in_pointer_rows_px,
                     std::string(gyrod::core::readout::name(gf.model)).c_str(), ts.reference_ticks(),
                     gf.observations_used, gf.observations_rejected, gf.mean_residual_rms_px, gf.tilt_residual_rms_px,
-                    gf.mean_scatter_ratio, gf.tilt_scatter_ratio);
+                    gf.mean_scatter_ratio, gf.tilt_scatter_ratio, gf.mean_extra_sigma_px, gf.tilt_extra_sigma_px);
       out.diag_text = text;
     }
   }

@@ -73,13 +73,18 @@ double predict(const TickGeometry& g, const TickObservation& o) {
 // The fit's working state: observations, their group scales and the priors.
 struct Problem {
   std::span<TickObservation> obs;
-  std::array<double, 2> group_scale{1.0, 1.0};  // multiplies sigma: mean, tilt
+  // Per group (mean, tilt): the ticks' own scatter beyond their stated sigma, px, added
+  // in quadrature (graduation errors, a JPEG grid: as large for a sharp tick as for a
+  // blurred one, so it does not scale with the line fit's sigma), and the RMS of the
+  // normalised residuals it was found from (reported).
+  std::array<double, 2> group_extra_px{0.0, 0.0};
+  std::array<double, 2> group_ratio{1.0, 1.0};
   std::array<Prior, kGeometryParams> prior{};
   double y_ref = 0.0;
   double radius = 400.0;
 
   [[nodiscard]] double sigma_of(const TickObservation& o) const {
-    return o.sigma_px * group_scale[o.kind == TickObservation::Kind::mean ? 0 : 1];
+    return std::hypot(o.sigma_px, group_extra_px[o.kind == TickObservation::Kind::mean ? 0 : 1]);
   }
 };
 
@@ -216,40 +221,82 @@ double median_abs(std::span<double> values) {
   return *mid;
 }
 
-// Group scales from the normalised residuals (robust: MAD), then outliers rejected.
+// The extra sigma tau >= 0 at which the decreasing statistic f(tau) falls to 1; 0 if it
+// is at most 1 already.
+template <typename F>
+double extra_sigma_for(F f, double upper_px) {
+  if (!(f(0.0) > 1.0)) return 0.0;
+  double lo = 0.0;
+  double hi = std::max(upper_px, 1e-6);
+  for (int i = 0; i < 60 && f(hi) > 1.0; ++i) hi *= 2.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) > 1.0 ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// Each group's extra scatter from its residuals (robust: MAD), outliers rejected against
+// it, then the scatter of what is left (chi-square per degree of freedom 1). A common
+// extra term, not a factor on each tick's sigma: a factor keeps the sharpest ticks' weights
+// (their line-fit sigma can be ten times smaller than a blurred one's) while their JPEG
+// error is as large, and the map's sigma came out 2-3x too small (hold-out JPEG scene).
 void rescale_and_reject(Problem& pr, const GeometryVector& x, int free_count) {
   const TickGeometry geometry(x, pr.y_ref, pr.radius);
   for (int group = 0; group < 2; ++group) {
+    const auto g = static_cast<std::size_t>(group);
     const auto kind = group == 0 ? TickObservation::Kind::mean : TickObservation::Kind::tilt;
+    std::array<double, kMaxObservations> r{};
+    std::array<double, kMaxObservations> sd{};
     std::array<double, kMaxObservations> z{};
     int n = 0;
+    double largest = 0.0;
     for (const TickObservation& o : pr.obs) {
       if (o.kind != kind || !o.used || n >= kMaxObservations) continue;
-      z[static_cast<std::size_t>(n++)] = (o.value_px - predict(geometry, o)) / o.sigma_px;
+      r[static_cast<std::size_t>(n)] = o.value_px - predict(geometry, o);
+      sd[static_cast<std::size_t>(n)] = o.sigma_px;
+      largest = std::max(largest, std::abs(r[static_cast<std::size_t>(n)]));
+      ++n;
     }
     if (n < 3) continue;
-    const double robust = 1.4826 * median_abs(std::span<double>(z.data(), static_cast<std::size_t>(n)));
-    const double scale = std::max(1.0, robust);
+    const auto robust_ratio = [&](double tau) {
+      for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        z[k] = r[k] / std::hypot(sd[k], tau);
+      }
+      return 1.4826 * median_abs(std::span<double>(z.data(), static_cast<std::size_t>(n)));
+    };
+    const double robust_tau = extra_sigma_for(robust_ratio, largest);
     for (TickObservation& o : pr.obs) {
       if (o.kind != kind || !o.used) continue;
-      if (std::abs((o.value_px - predict(geometry, o)) / o.sigma_px) > kRejectSigmas * scale) o.used = false;
+      if (std::abs(o.value_px - predict(geometry, o)) > kRejectSigmas * std::hypot(o.sigma_px, robust_tau)) {
+        o.used = false;
+      }
     }
-    // The scale of what is left: RMS of the normalised residuals with the degrees of
-    // freedom the parameters took (shared between the groups by their sizes).
-    double sum = 0.0;
+    // The scatter of what is left, with the degrees of freedom the parameters took
+    // (shared between the groups by their sizes).
     int used = 0;
     int total_used = 0;
     for (const TickObservation& o : pr.obs) {
       if (!o.used) continue;
       ++total_used;
       if (o.kind != kind) continue;
-      const double r = (o.value_px - predict(geometry, o)) / o.sigma_px;
-      sum += r * r;
+      r[static_cast<std::size_t>(used)] = o.value_px - predict(geometry, o);
+      sd[static_cast<std::size_t>(used)] = o.sigma_px;
       ++used;
     }
     if (used < 2 || total_used <= free_count) continue;
-    const double dof = used - static_cast<double>(free_count) * used / total_used;
-    pr.group_scale[static_cast<std::size_t>(group)] = std::max(1.0, std::sqrt(sum / std::max(1.0, dof)));
+    const double dof = std::max(1.0, used - static_cast<double>(free_count) * used / total_used);
+    const auto chi2_ratio = [&](double tau) {
+      double sum = 0.0;
+      for (int i = 0; i < used; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        sum += r[k] * r[k] / (sd[k] * sd[k] + tau * tau);
+      }
+      return sum / dof;
+    };
+    pr.group_ratio[g] = std::max(1.0, std::sqrt(chi2_ratio(0.0)));
+    pr.group_extra_px[g] = extra_sigma_for(chi2_ratio, largest);
   }
 }
 
@@ -480,8 +527,10 @@ TickGeometryFit fit_tick_geometry(std::span<TickObservation> observations, const
   out.model = model;
   out.geometry = TickGeometry(current.x, pr.y_ref, pr.radius);
   out.covariance = cov;
-  out.mean_scatter_ratio = pr.group_scale[0];
-  out.tilt_scatter_ratio = pr.group_scale[1];
+  out.mean_scatter_ratio = pr.group_ratio[0];
+  out.tilt_scatter_ratio = pr.group_ratio[1];
+  out.mean_extra_sigma_px = pr.group_extra_px[0];
+  out.tilt_extra_sigma_px = pr.group_extra_px[1];
   double mean_sum = 0.0;
   double tilt_sum = 0.0;
   int means = 0;

@@ -86,13 +86,15 @@ struct TickGeometryFit {
   GeometryModel model = GeometryModel::linear;
   TickGeometry geometry;
   /// Covariance of the parameters (zero rows/columns for those the model leaves out),
-  /// with each kind of observation scaled by its own residual scatter where that
-  /// exceeds its stated sigma (graduation errors, JPEG: the ticks' real scatter).
+  /// each kind of observation's sigma widened in quadrature by its own residual scatter
+  /// where that exceeds its stated sigma (graduation errors, JPEG: the ticks' real scatter).
   GeometryMatrix covariance = GeometryMatrix::Zero();
   double mean_residual_rms_px = 0.0;  ///< of the mean observations used
   double tilt_residual_rms_px = 0.0;
   double mean_scatter_ratio = 1.0;  ///< RMS of normalised residuals of the means (>1: scatter beyond the stated sigma)
   double tilt_scatter_ratio = 1.0;
+  double mean_extra_sigma_px = 0.0;  ///< the means' scatter beyond their stated sigma, added in quadrature
+  double tilt_extra_sigma_px = 0.0;
   int observations_used = 0;
   int observations_rejected = 0;
 };

@@ -148,6 +148,48 @@ TEST(TickGeometry, TheErrorModesAreTheSigmaAsPatterns) {
   EXPECT_EQ(label_error_modes(TickGeometryFit{}, 0.0, kPointerRows, modes), 0);
 }
 
+TEST(TickGeometry, AScatterAsLargeForSharpTicksAsForBlurredOnesGetsAnHonestSigma) {
+  // As through JPEG: each tick's line-fit sigma says 0.002-0.03 px (a line sharper than a
+  // pixel fits tighter than a blurred one), but every tick carries the codec's 0.02 px
+  // error whatever its sharpness. A factor on the stated sigmas kept the sharp ticks'
+  // weights and reported a map sigma 2-3x too small (the hold-out JPEG scene: a converged
+  // mean 5.5 sigma off); a common extra scatter in quadrature is honest.
+  const TickGeometry truth(params(320.0, 15.625, 0.0, 320.0, 240.0, 0.0, 0.0), 190.0, 400.0);
+  constexpr int kRuns = 200;
+  double sum_z2 = 0.0;
+  double sum_e2 = 0.0;
+  double sum_extra = 0.0;
+  for (int seed = 0; seed < kRuns; ++seed) {
+    std::mt19937_64 rng(500 + static_cast<std::uint64_t>(seed));
+    std::normal_distribution<double> codec(0.0, 0.02);
+    std::uniform_real_distribution<double> log_sigma(std::log(0.002), std::log(0.03));
+    std::vector<TickObservation> obs;
+    for (int j = -19; j <= 19; ++j) {
+      TickObservation mean;
+      mean.label = j;
+      mean.rows = kTickRows;
+      mean.sigma_px = std::exp(log_sigma(rng));
+      mean.value_px = truth.band_column(j, kTickRows) + codec(rng);
+      obs.push_back(mean);
+    }
+    const TickGeometryFit fit = fit_tick_geometry(obs, priors());
+    ASSERT_TRUE(fit.ok);
+    const double s = label_sigma(fit, 3.0, kPointerRows);
+    const double e = fit.geometry.label_at(truth.band_column(3.0, kPointerRows), kPointerRows) - 3.0;
+    sum_z2 += e * e / (s * s);
+    sum_e2 += e * e;
+    sum_extra += fit.mean_extra_sigma_px;
+  }
+  EXPECT_NEAR(sum_extra / kRuns, 0.02, 0.004) << "the extra scatter found";
+  const double sd_z = std::sqrt(sum_z2 / kRuns);
+  EXPECT_GT(sd_z, 0.8);
+  EXPECT_LT(sd_z, 1.25) << "the map's sigma does not describe its error";
+  // Equal weights for equal errors: the label error near what a straight line through 39
+  // equally good ticks gives at j = 3, (0.02 / 15.625) sqrt(1/39 + 3^2 / sum j^2).
+  const double equal_weights_incr = 0.02 / 15.625 * std::sqrt(1.0 / 39.0 + 9.0 / 4940.0);
+  EXPECT_LT(std::sqrt(sum_e2 / kRuns), 1.25 * equal_weights_incr);
+}
+
 TEST(TickGeometry, GraduationErrorsBuyNoTermsAndShowInSigma) {
   // Ticks printed up to 0.02 incr (0.31 px) off: the map stays linear, averages them,
   // and its sigma says how well the zero is known.
