@@ -86,7 +86,7 @@ void ProcessingLoop::end(EndReason reason, const MeasurementMetadata& extra, Cli
   s.t_s = r.last_t_s;
   s.frames = r.frames;
   s.frames_lost = r.lost;
-  if (const auto lost = pipeline_.source_frames_lost(); lost && r.lost_at_start >= 0) {
+  if (const auto lost = pipeline_.source_frames_lost()) {
     s.frames_lost = std::max(s.frames_lost, *lost - r.lost_at_start);  // e.g. corrupt frames at the end
   }
   s.end = reason;
