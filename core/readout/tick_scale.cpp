@@ -91,6 +91,7 @@ void TickScale::reset() {
   zero_offset_px_ = kNaN;
   pitch_ratio_ = kNaN;
   frames_learned_ = 0;
+  learned_shift_sum_px_ = 0.0;
   refining_ = false;
   labelling_contradicted_ = false;
   for (auto& s : band_sum_) std::fill(s.begin(), s.end(), 0.0);
@@ -136,24 +137,33 @@ void TickScale::update(const cv::Mat& frame, std::span<const std::uint8_t> usabl
           return;
         }
         learn(frame, usable);
+        learned_shift_sum_px_ += shift_px_;  // against the first frame, which has 0
         if (frames_learned_ >= setup_.reference_frames) {
           refining_ = false;
           const double shift = shift_px_;
           const double sigma = shift_sigma_px_;
+          // The averaged ticks sit at the mean shift of the frames averaged, not at the
+          // first frame's (a drifting camera moves them while they are averaged).
+          const double reference_shift = learned_shift_sum_px_ / frames_learned_;
           saved_ticks_ = ticks_;
           const int saved_count = tick_count_;
           const TickGeometryFit saved_fit = fit_;
           build_reference();
-          if (state_ != TickScaleState::ready && !labelling_contradicted_) {  // keep the first frame's reference
+          const bool refined = state_ == TickScaleState::ready;
+          if (!refined && !labelling_contradicted_) {  // keep the first frame's reference
             ticks_ = saved_ticks_;
             tick_count_ = saved_count;
             fit_ = saved_fit;
             state_ = TickScaleState::ready;
             tick_sharpness(full_mean_, {0, width_}, setup_.polarity, reference_sharpness_);
           }
-          // Continuity: the refined reference sits where the first one did, to within
-          // the noise of one frame's ticks.
-          shift_px_ = shift;
+          // Continuity: shift_px() and the readings held through the first frame's map
+          // stay referred to the first frame. Without it, a camera drifting 0.008 px/s put
+          // those held readings 3e-4 incr off, and an early tape-zero fit, which leans on
+          // its first samples, 5 sigma off.
+          const double offset = refined ? reference_shift : 0.0;
+          shift_offset_px_ += offset;
+          shift_px_ = shift - offset;
           shift_sigma_px_ = sigma;
           shift_valid_ = true;
         }

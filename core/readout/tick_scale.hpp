@@ -167,7 +167,8 @@ class TickScale {
   std::vector<double> sharpness_;
   int frames_learned_ = 0;
   bool labelling_contradicted_ = false;
-  bool refining_ = false;  // averaging the first frames for the refined reference
+  bool refining_ = false;              // averaging the first frames for the refined reference
+  double learned_shift_sum_px_ = 0.0;  // their shifts against the first frame's reference
 
   ColumnProfile band_profile_;  // one band (learning) or the whole tick rows (tracking)
   std::array<FoundTick, kMaxTicks> found_{};
@@ -188,7 +189,7 @@ class TickScale {
   // Tracking.
   bool shift_valid_ = false;
   double shift_px_ = 0.0;
-  double shift_offset_px_ = 0.0;  // shift of earlier references (after a relearn)
+  double shift_offset_px_ = 0.0;  // the current reference's shift against the first frame's
   double shift_sigma_px_ = kNaN;
   double gain_ = 1.0;
   double noise_variance_dn2_ = 0.0;  // pooled per-column residual variance of the comb

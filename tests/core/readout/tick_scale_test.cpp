@@ -99,6 +99,40 @@ TEST(TickScale, ReadsThroughTheTicksFromTheFirstFrame) {
   }
 }
 
+TEST(TickScale, ReadingsHeldThroughTheFirstFrameStayRightWhenTheCameraDriftsWhileTheReferenceIsAveraged) {
+  // A camera drifting while the first frames are averaged: the averaged ticks sit at
+  // those frames' mean shift, not at the first frame's. The readings held through the
+  // first frame's map (converted again for the fit) and camera_shift_px must still be
+  // referred to the first frame; before, both were off by that mean shift.
+  const auto scene = scene_preset("clean");
+  Camera run(scene, config_for(scene, ScaleMode::ticks));
+  const int reference = run.readout.config().shift.reference_frames;
+  constexpr double kDriftPxPerFrame = 0.0015;  // the whole average within the refinement's 0.05 px
+  struct Early {
+    double u, position_px, camera_shift_px;
+  };
+  std::vector<Early> early;
+  for (int i = 0; i < reference + 40; ++i) {
+    const double u = swing(i);
+    const double shift = kDriftPxPerFrame * i;
+    const PointerReading r = run.at(scene, u, shift);
+    ASSERT_TRUE(r.ok()) << i << ": " << name(r.status);
+    if (run.readout.scale_provisional()) early.push_back({u, r.position_px, r.camera_shift_px});
+    if (i >= reference) {
+      EXPECT_NEAR(r.camera_shift_px, shift, 0.005) << i;
+      EXPECT_NEAR(r.position_incr, u, kTickCleanTolerancePx / scene.scale.px_per_incr) << i;
+    }
+  }
+  ASSERT_EQ(early.size(), static_cast<std::size_t>(reference - 1));
+  // Averaged over the held readings, their own noise (~0.003 px each) is 0.001 px: the
+  // mean shift of the averaged frames (0.018 px) would stand out.
+  double sum_error_px = 0.0;
+  for (const Early& e : early) {
+    sum_error_px += (run.readout.reconverted_incr(e.position_px, e.camera_shift_px) - e.u) * scene.scale.px_per_incr;
+  }
+  EXPECT_NEAR(sum_error_px / static_cast<double>(early.size()), 0.0, 0.004);
+}
+
 TEST(TickScale, AKnockedCameraDoesNotMoveTheReading) {
   const auto scene = scene_preset("clean");
   Camera ticks(scene, config_for(scene, ScaleMode::ticks));
