@@ -301,7 +301,9 @@ void TickScale::build_reference() {
         all = fit_band(band_mean_[static_cast<std::size_t>(b)], p, tick.begin, tick.count,
                        band_fit[static_cast<std::size_t>(b)]);
       }
-      for (int b = 1; b < bands_ && all; ++b) {
+      // One tilt per tick, the bottom band against the top: two tilts against the same top
+      // band share its error, and taking them as independent overstates the roll.
+      for (int b = bands_ - 1; b < bands_ && all; ++b) {
         TickObservation& tilt = observations_[static_cast<std::size_t>(observations++)];
         tilt = TickObservation{};
         tilt.kind = TickObservation::Kind::tilt;

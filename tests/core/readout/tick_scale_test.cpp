@@ -133,6 +133,31 @@ TEST(TickScale, ReadingsHeldThroughTheFirstFrameStayRightWhenTheCameraDriftsWhil
   EXPECT_NEAR(sum_error_px / static_cast<double>(early.size()), 0.0, 0.004);
 }
 
+TEST(TickScale, AStraightCameraRarelyGetsARollItDoesNotHave) {
+  // The roll comes from the ticks' tilts between bands and is carried into the pointer
+  // rows, 80-110 rows below: a spurious one is a map error there that the selected
+  // model's sigma does not hold (it is kept only when >= 3.5 of its sigmas). With two
+  // tilts per tick against one top band, taken as independent, the F-test overstated
+  // the roll's significance: 5 of 300 clean trust-bench runs got one (1.7 %, nominal
+  // ~0.1 %), and those means were 4 sigma off. Fixed noise seeds: deterministic.
+  const auto scene = scene_preset("clean");
+  auto config = config_for(scene, ScaleMode::ticks);
+  config.shift.reference_frames = 1;  // the first frame's map: one noise draw per seed
+  testing::FrameMaker frames(scene);
+  constexpr int kSeeds = 500;
+  int rotated = 0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    PointerReadout readout(config);
+    const double x_display = scene.scale.zero_px + scene.scale.sign * scene.scale.px_per_incr * 2.3;
+    const PointerReading r = readout.process(frames.at(x_display, 7000 + static_cast<std::uint64_t>(seed)));
+    ASSERT_TRUE(r.ok()) << seed;
+    ASSERT_EQ(readout.tick_scale().state(), TickScaleState::ready) << seed;
+    if (readout.tick_scale().geometry_fit().model != GeometryModel::linear) ++rotated;
+  }
+  // Nominal p ~ 7e-4 per draw: 0.35 expected in 500; before, ~8.
+  EXPECT_LE(rotated, 3) << "of " << kSeeds;
+}
+
 TEST(TickScale, AKnockedCameraDoesNotMoveTheReading) {
   const auto scene = scene_preset("clean");
   Camera ticks(scene, config_for(scene, ScaleMode::ticks));
