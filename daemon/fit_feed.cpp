@@ -71,7 +71,7 @@ void FitFeed::update_systematic_sigma(const core::readout::PointerReadout& reado
   // what the swing's mean inherits. Ticks mode only (a linear scale says 0: exact by
   // definition, its error is the calibration's); NaN (scale not ready): the last stays.
   if (readout.scale_generation() != scale_generation_) {
-    // A new map (the first, the refined one, or one learnt again after the camera moved):
+    // A new map (the first frame's, then the averaged one):
     // its modes replace the old ones (once per map: a few hundred inversions of it).
     const core::fit::SystematicField field = readout.scale_error_field();
     scale_generation_ = readout.scale_generation();

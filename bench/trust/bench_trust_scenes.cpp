@@ -35,6 +35,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -309,8 +310,10 @@ RunResult run_one(const SimulationParams& params, Signal signal, bool keep_conve
     std::vector<std::uint8_t> png;
     gyrod::codec::encode_png_grey(image, png);
     const std::string path = g_dump_dir + "/" + run_name + ".png";
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (f == nullptr || std::fwrite(png.data(), 1, png.size(), f) != png.size() || std::fclose(f) != 0) {
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);  // closes itself on every path
+    file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    file.close();
+    if (!file) {
       std::fprintf(stderr, "bench_trust_scenes: cannot write %s: %s\n", path.c_str(), std::strerror(errno));
     } else {
       std::fprintf(stderr, "bench_trust_scenes: first frame of %s in %s\n", run_name.c_str(), path.c_str());

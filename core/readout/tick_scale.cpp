@@ -303,16 +303,17 @@ void TickScale::build_reference() {
       }
       // One tilt per tick, the bottom band against the top: two tilts against the same top
       // band share its error, and taking them as independent overstates the roll.
-      for (int b = bands_ - 1; b < bands_ && all; ++b) {
+      if (all) {
+        const LineFitResult& top = band_fit[0];
+        const LineFitResult& bottom = band_fit[static_cast<std::size_t>(bands_ - 1)];
         TickObservation& tilt = observations_[static_cast<std::size_t>(observations++)];
         tilt = TickObservation{};
         tilt.kind = TickObservation::Kind::tilt;
         tilt.label = f.label;
-        tilt.rows = band_rows_[static_cast<std::size_t>(b)];
+        tilt.rows = band_rows_[static_cast<std::size_t>(bands_ - 1)];
         tilt.rows_b = band_rows_[0];
-        tilt.value_px = band_fit[static_cast<std::size_t>(b)].params.centre_px - band_fit[0].params.centre_px;
-        tilt.sigma_px =
-            std::max(std::hypot(band_fit[static_cast<std::size_t>(b)].centre_sd_px, band_fit[0].centre_sd_px), 1e-4);
+        tilt.value_px = bottom.params.centre_px - top.params.centre_px;
+        tilt.sigma_px = std::max(std::hypot(bottom.centre_sd_px, top.centre_sd_px), 1e-4);
       }
     }
   }
